@@ -1,0 +1,235 @@
+//! What happened during a run: node state changes and the physical events beside them.
+//!
+//! Every event is also a structured `tracing` event (target `grove::trace`), and every event is
+//! one JSON line in the contract's form:
+//! `{"t": 12.5, "agent": "robot1", "path": [1, 0], "node": "(PLACE sugar)", "state": "working"}`.
+//! Only node state changes carry a `"state"` key; other events carry `"event"`.
+
+use crate::task::Path;
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Map, Value};
+use std::fmt;
+
+/// The state of one node on one agent, as the contract names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NodeState {
+    /// Not activated by its parent (or deactivated).
+    Inactive,
+    /// Activated: eligible and wanting to run.
+    Active,
+    /// This agent is physically doing it (a leaf), or doing a leaf below it (a goal node).
+    Working,
+    /// Finished, by this agent or a peer.
+    Done,
+}
+
+impl NodeState {
+    /// The contract's word for the state.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NodeState::Inactive => "inactive",
+            NodeState::Active => "active",
+            NodeState::Working => "working",
+            NodeState::Done => "done",
+        }
+    }
+
+    fn parse(s: &str) -> Option<NodeState> {
+        Some(match s {
+            "inactive" => NodeState::Inactive,
+            "active" => NodeState::Active,
+            "working" => NodeState::Working,
+            "done" => NodeState::Done,
+            _ => return None,
+        })
+    }
+}
+
+impl fmt::Display for NodeState {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One thing that happened, at virtual time `t`, on `agent`, at the node at `path`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// Virtual seconds since the run started.
+    pub t: f64,
+    /// The agent's name.
+    pub agent: String,
+    /// Child indices from the root to the node, in the tree as written.
+    pub path: Path,
+    /// What happened.
+    pub kind: EventKind,
+}
+
+/// The kinds of event a run records.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EventKind {
+    /// A node changed state; `node` is its label (a goal's head word, a leaf's notation).
+    State {
+        /// The node's label.
+        node: String,
+        /// The new state.
+        state: NodeState,
+    },
+    /// An agent's arm finished one step of a behaviour (`above_pick`, `close`, ...).
+    Step {
+        /// The step's name.
+        step: String,
+    },
+    /// A grasp failed in the simulator (the object was knocked over or slipped).
+    GraspFailed,
+    /// A behaviour failed for another reason; the agent gave the leaf up.
+    BehaviourFailed {
+        /// Why.
+        reason: String,
+    },
+    /// A claim for a leaf, or a commitment of an OR to a branch, was settled.
+    Claim {
+        /// `won` or `lost`.
+        outcome: String,
+    },
+    /// A node actor failed and was restarted by its agent, with its state.
+    Restarted,
+}
+
+impl Event {
+    /// The event's JSON object, in the contract's field names.
+    pub fn to_json(&self) -> Value {
+        let mut m = Map::new();
+        m.insert("t".into(), json!(round_time(self.t)));
+        m.insert("agent".into(), json!(self.agent));
+        m.insert("path".into(), json!(self.path.0));
+        match &self.kind {
+            EventKind::State { node, state } => {
+                m.insert("node".into(), json!(node));
+                m.insert("state".into(), json!(state.as_str()));
+            }
+            EventKind::Step { step } => {
+                m.insert("event".into(), json!("step"));
+                m.insert("step".into(), json!(step));
+            }
+            EventKind::GraspFailed => {
+                m.insert("event".into(), json!("grasp_failed"));
+            }
+            EventKind::BehaviourFailed { reason } => {
+                m.insert("event".into(), json!("behaviour_failed"));
+                m.insert("reason".into(), json!(reason));
+            }
+            EventKind::Claim { outcome } => {
+                m.insert("event".into(), json!("claim"));
+                m.insert("outcome".into(), json!(outcome));
+            }
+            EventKind::Restarted => {
+                m.insert("event".into(), json!("restarted"));
+            }
+        }
+        Value::Object(m)
+    }
+
+    /// The event as one JSON line (no trailing newline).
+    pub fn to_json_line(&self) -> String {
+        self.to_json().to_string()
+    }
+
+    /// Reads an event back from its JSON object; `None` when it is not one grove writes.
+    pub fn from_json(v: &Value) -> Option<Event> {
+        let t = v.get("t")?.as_f64()?;
+        let agent = v.get("agent")?.as_str()?.to_string();
+        let path = Path(
+            v.get("path")?
+                .as_array()?
+                .iter()
+                .map(|x| x.as_u64().map(|n| n as usize))
+                .collect::<Option<Vec<_>>>()?,
+        );
+        let kind = if let Some(state) = v.get("state") {
+            EventKind::State {
+                node: v.get("node")?.as_str()?.to_string(),
+                state: NodeState::parse(state.as_str()?)?,
+            }
+        } else {
+            let s = |k: &str| v.get(k).and_then(Value::as_str).map(str::to_string);
+            match v.get("event")?.as_str()? {
+                "step" => EventKind::Step { step: s("step")? },
+                "grasp_failed" => EventKind::GraspFailed,
+                "behaviour_failed" => EventKind::BehaviourFailed {
+                    reason: s("reason").unwrap_or_default(),
+                },
+                "claim" => EventKind::Claim {
+                    outcome: s("outcome")?,
+                },
+                "restarted" => EventKind::Restarted,
+                _ => return None,
+            }
+        };
+        Some(Event {
+            t,
+            agent,
+            path,
+            kind,
+        })
+    }
+
+    /// The new state, when this event is a state change.
+    pub fn state(&self) -> Option<NodeState> {
+        match &self.kind {
+            EventKind::State { state, .. } => Some(*state),
+            _ => None,
+        }
+    }
+}
+
+/// Times are printed to the microsecond: enough for virtual seconds, and stable across runs.
+fn round_time(t: f64) -> f64 {
+    (t * 1e6).round() / 1e6
+}
+
+/// A whole run's events, in the order they happened.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trace {
+    /// The events.
+    pub events: Vec<Event>,
+}
+
+impl Trace {
+    /// The trace as JSON Lines.
+    pub fn to_json_lines(&self) -> String {
+        let mut out = String::new();
+        for e in &self.events {
+            out.push_str(&e.to_json_line());
+            out.push('\n');
+        }
+        out
+    }
+
+    /// Reads JSON Lines back; lines that are not grove events are skipped.
+    pub fn from_json_lines(text: &str) -> Trace {
+        Trace {
+            events: text
+                .lines()
+                .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+                .filter_map(|v| Event::from_json(&v))
+                .collect(),
+        }
+    }
+
+    /// The names of the agents that appear, in order of first appearance.
+    pub fn agents(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for e in &self.events {
+            if !out.contains(&e.agent) {
+                out.push(e.agent.clone());
+            }
+        }
+        out
+    }
+
+    /// The virtual time of the last event.
+    pub fn makespan(&self) -> f64 {
+        self.events.iter().map(|e| e.t).fold(0.0, f64::max)
+    }
+}
