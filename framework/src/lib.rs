@@ -4,7 +4,10 @@
 //! across a team of agents, each holding its own copy of the tree.
 #![warn(missing_docs)]
 
+pub mod learn;
+pub mod picture;
 pub mod task;
 pub mod trace;
+pub mod verify;
 
 pub use task::{parse, Tree};

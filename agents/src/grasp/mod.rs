@@ -1,0 +1,1 @@
+//! Grasp scoring from geometry (being built).

@@ -1,0 +1,1 @@
+//! Agent capability profiles (being built).

@@ -1,0 +1,1 @@
+//! Learning task trees from demonstrations (being built).

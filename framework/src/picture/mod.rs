@@ -1,0 +1,1 @@
+//! Pictures of runs: timing diagrams and heat maps as SVG (being built).

@@ -1,0 +1,1 @@
+//! The independent checker of a run's trace against its tree (being built).
