@@ -1,8 +1,17 @@
 //! # grove-agents
 //!
-//! Simulated robots in an embedded tabletop world.
+//! Simulated robots in an embedded tabletop world: the [`world`] (objects and robots, physics
+//! only), each robot's [`body`] (the framework's `Body` interface), capability [`profile`]s,
+//! geometric [`grasp`] scoring, and [`scenario`]s that put a task, a team and a table together.
 #![warn(missing_docs)]
 
+pub mod body;
 pub mod grasp;
 pub mod profile;
+pub mod scenario;
 pub mod shape;
+pub mod world;
+
+pub use body::SimBody;
+pub use scenario::{build_world, place_robots, robots_from_arg, sim_team, Scenario, Setup};
+pub use world::{Metric, SharedWorld, World};

@@ -6,6 +6,7 @@
 
 pub mod learn;
 pub mod picture;
+pub mod runtime;
 pub mod task;
 pub mod trace;
 pub mod verify;

@@ -1,0 +1,107 @@
+//! The runtime: how a team carries a task out, with no central scheduler.
+//!
+//! # The picture
+//!
+//! Every agent holds its own copy of the tree, and every node of every copy is an actor:
+//!
+//! ```text
+//!   agent robot1 (supervisor, owns the arm)        agent robot2
+//!   ├── THEN []                    <── peers ──>    ├── THEN []
+//!   │   ├── (PLACE cup) [0]        <── peers ──>    │   ├── (PLACE cup) [0]
+//!   │   └── AND [1]                <── peers ──>    │   └── AND [1]
+//!   │       ├── (PLACE sugar) [1,0]<── peers ──>    │       ├── (PLACE sugar) [1,0]
+//!   │       └── (PLACE tea) [1,1]  <── peers ──>    │       └── (PLACE tea) [1,1]
+//! ```
+//!
+//! - **Activation level** spreads top-down as explicit state (not a decaying number): a goal
+//!   node tells each child whether it is active, by its [`GoalRule`] — THEN its first
+//!   unfinished child, AND all unfinished children, OR all until the team commits to one.
+//! - **Activation potential** spreads bottom-up: when its arm is free, an agent asks its root for
+//!   the best leaf; active goal nodes ask their active children, each leaf answers with its
+//!   agent's potential for it (the [`Behaviour`]'s fitness, computed against the world as it is
+//!   now), and the best offer climbs back to the agent.
+//! - **Peers** settle who does what. Before a leaf starts, its agent commits every undecided OR
+//!   above it with the team (the commitment protocol), then claims the leaf from its peers with a
+//!   stamp (virtual time, agent name): the earliest claim wins, the loser's agent lowers its
+//!   activation for that leaf (it will not bid for it while the claim stands) and moves on. A
+//!   finished leaf is marked done on every agent.
+//! - **Supervision**: each agent supervises its node actors; a failed node actor is restarted
+//!   over its kept state and resynchronises with its neighbours and peers.
+//!
+//! Everything is event-driven: no loop polls, nothing sleeps but the arm's motions, and an idle
+//! team costs nothing.
+//!
+//! # Example
+//!
+//! ```
+//! use grove_framework::runtime::{
+//!     Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome, Team,
+//! };
+//! use grove_framework::runtime::{ChildStatus, GoalRule, GoalView, RuleBook};
+//! use grove_framework::task::{GoalKind, Leaf};
+//! use nalgebra::Point3;
+//! use std::sync::Arc;
+//!
+//! /// A body that is equally fit for everything and does things instantly.
+//! struct Anywhere;
+//! impl Body for Anywhere {
+//!     fn capability(&self, _: &str) -> Option<Capability> {
+//!         Some(Capability { distance_score: 1.0, grasp_score: 1.0, reachable: true })
+//!     }
+//!     fn locate(&self, _: &str) -> Option<Point3<f32>> { Some(Point3::origin()) }
+//!     fn destination(&self, _: &Leaf) -> Option<Point3<f32>> { Some(Point3::origin()) }
+//!     fn hold_pose(&self, _: &str) -> Option<Point3<f32>> { None }
+//!     fn move_to(&self, _: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
+//!     fn close_gripper(&self, _: &str) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
+//!     fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
+//! }
+//!
+//! /// A behaviour that takes one virtual second.
+//! struct Tap;
+//! impl Behaviour for Tap {
+//!     fn potential(&self, _: &Leaf, _: &dyn Body) -> f64 { 1.0 }
+//!     fn perform(&self, _: Act) -> BoxFuture<'static, Outcome> {
+//!         Box::pin(async { tokio::time::sleep(std::time::Duration::from_secs(1)).await; Outcome::Done })
+//!     }
+//! }
+//!
+//! /// AND, written here as a user-defined rule.
+//! struct All;
+//! impl GoalRule for All {
+//!     fn activate(&self, v: &GoalView<'_>, active: &mut [bool]) {
+//!         for (a, c) in active.iter_mut().zip(v.children) { *a = !c.done; }
+//!     }
+//!     fn done(&self, v: &GoalView<'_>) -> bool { v.children.iter().all(|c| c.done) }
+//! }
+//!
+//! # tokio::runtime::Builder::new_current_thread().enable_all().start_paused(true).build().unwrap().block_on(async {
+//! let rules = RuleBook::new().with(GoalKind::And, Arc::new(All));
+//! let team = Team::new(rules, BehaviourBook::new(Arc::new(Tap)))
+//!     .member("robot1", Arc::new(Anywhere))
+//!     .member("robot2", Arc::new(Anywhere));
+//! let tree = grove_framework::parse("(AND (TAP a) (TAP b) (TAP c) (TAP d))").unwrap();
+//! let report = team.run(&tree).await.unwrap();
+//! assert!(report.completed);
+//! assert_eq!(report.makespan, 2.0); // two agents, four one-second leaves
+//! # });
+//! ```
+
+mod agent;
+mod behaviour;
+mod node;
+mod protocol;
+mod record;
+mod rules;
+mod team;
+mod transport;
+
+pub use behaviour::{Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome};
+pub use node::MAX_ATTEMPTS;
+pub use protocol::{
+    AgentIx, AgentMsg, ClaimVerdict, NodeMsg, Offer, PeerEnvelope, PeerMsg, PeerSnapshot,
+    ProposalVerdict, Stamp,
+};
+pub use record::{Listener, Recorder};
+pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
+pub use team::{block_on_realtime, block_on_virtual, Fault, Member, RunError, RunReport, Team};
+pub use transport::{Delays, LocalNetwork, PeerTransport};

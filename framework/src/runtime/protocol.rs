@@ -1,0 +1,291 @@
+//! Every message of the runtime, one enum per actor kind, plus the peer messages that cross
+//! between agents (serde types, so a transport can carry them between processes).
+
+use super::behaviour::Outcome;
+use super::rules::ChildStatus;
+use crate::task::NodeId;
+use ractor::ActorRef;
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+
+/// An agent's position in its team (0-based, in the order the team was given).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct AgentIx(pub u16);
+
+/// When and by whom a claim (of a leaf) or a proposal (of an OR branch) was made. Stamps are
+/// ordered by time, then by agent name: the earliest claim wins, and a tie is settled the same
+/// way on every agent.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Stamp {
+    /// Virtual nanoseconds since the run started.
+    pub nanos: u64,
+    /// The claiming agent's name.
+    pub agent: String,
+}
+
+impl Ord for Stamp {
+    fn cmp(&self, other: &Stamp) -> Ordering {
+        (self.nanos, &self.agent).cmp(&(other.nanos, &other.agent))
+    }
+}
+
+impl PartialOrd for Stamp {
+    fn partial_cmp(&self, other: &Stamp) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// A peer's answer to a claim for a leaf.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ClaimVerdict {
+    /// Go ahead: I am not working on it and have no earlier claim.
+    Ack,
+    /// No: I am working on it, or my own claim is earlier.
+    Busy,
+    /// No: it is already done.
+    Done,
+}
+
+/// A peer's answer to a proposal to commit an OR to one branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ProposalVerdict {
+    /// Go ahead.
+    Ack,
+    /// No: my own proposal for another branch is earlier.
+    Reject,
+    /// The team is already committed to this branch.
+    Committed(usize),
+}
+
+/// What one node tells its peer (the same node on another agent). Every message is safe to
+/// receive twice: after a restart a node asks its peers to repeat what it may have missed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum PeerMsg {
+    /// I want to carry this leaf out; my claim's stamp.
+    Claim(Stamp),
+    /// My answer to your claim with this stamp.
+    ClaimReply {
+        /// The claim answered.
+        stamp: Stamp,
+        /// The answer.
+        verdict: ClaimVerdict,
+    },
+    /// My claim with this stamp is over without the leaf being done (lost, or the behaviour
+    /// failed): the leaf is free again as far as I am concerned.
+    Release(Stamp),
+    /// I finished this leaf.
+    Done,
+    /// I am holding this leaf's object in place (true), or no longer (false).
+    Holding(bool),
+    /// I propose that the team commits this OR to child `child`.
+    Propose {
+        /// The proposal's stamp.
+        stamp: Stamp,
+        /// The branch.
+        child: usize,
+    },
+    /// My answer to your proposal with this stamp.
+    ProposalReply {
+        /// The proposal answered.
+        stamp: Stamp,
+        /// The answer.
+        verdict: ProposalVerdict,
+    },
+    /// My proposal with this stamp is withdrawn (it lost).
+    Withdraw(Stamp),
+    /// The team is committed to child `0` of this OR.
+    Committed(usize),
+    /// Tell me all you know of this node (I was restarted).
+    SyncRequest,
+    /// All I know of this node.
+    SyncReply(PeerSnapshot),
+}
+
+/// A node's peer-facing state, sent when a restarted peer asks for it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PeerSnapshot {
+    /// The node is done.
+    pub done: bool,
+    /// My claim (pending or being carried out), for a leaf.
+    pub claim: Option<Stamp>,
+    /// Whether I am holding this leaf's object.
+    pub holding: bool,
+    /// My pending proposal, for an OR.
+    pub proposal: Option<(Stamp, usize)>,
+    /// The branch this OR is committed to.
+    pub committed: Option<usize>,
+}
+
+/// A peer message on its way: from which agent, for which node.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PeerEnvelope {
+    /// The sending agent.
+    pub from: AgentIx,
+    /// The node (the same id on every agent).
+    pub node: NodeId,
+    /// The message.
+    pub msg: PeerMsg,
+}
+
+/// The best leaf a subtree offers its agent, with the agent's potential for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Offer {
+    /// The agent's activation potential for the leaf.
+    pub potential: f64,
+    /// The leaf.
+    pub leaf: NodeId,
+}
+
+impl Offer {
+    /// Whether `self` beats `other`: higher potential, then the leaf written first.
+    pub fn beats(&self, other: &Offer) -> bool {
+        self.potential > other.potential
+            || (self.potential == other.potential && self.leaf < other.leaf)
+    }
+}
+
+/// The mailbox of a node actor: activation from its parent, status from its children, the
+/// agent's decision and execution traffic, and messages from its peers.
+#[derive(Debug)]
+pub enum NodeMsg {
+    /// From the parent: whether this node is activated.
+    Activation(bool),
+    /// From child `child`: its status.
+    Status {
+        /// Which child.
+        child: usize,
+        /// Its status.
+        status: ChildStatus,
+    },
+    /// From the parent (or the agent, at the root): offer your best leaf for round `round`.
+    Bid {
+        /// The decision round.
+        round: u64,
+    },
+    /// From a child: its best leaf for round `round`.
+    Offer {
+        /// The decision round.
+        round: u64,
+        /// The offer, if the child has one.
+        offer: Option<Offer>,
+    },
+    /// From the agent, to a leaf: you were chosen; acquire your ancestors (commit ORs).
+    Start {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// From child `child`: a leaf below it wants to start; commit if you are an OR, and pass
+    /// it up.
+    Acquire {
+        /// The acquisition.
+        acq: u64,
+        /// Which child the leaf is under.
+        child: usize,
+    },
+    /// From the agent, to a leaf: your ancestors are acquired; claim yourself from your peers.
+    Claim {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// From the agent, to a leaf: the acquisition `acq` is abandoned (an ancestor refused, or
+    /// the agent restarted a node on the way); the leaf is free again.
+    Abandon {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// From the agent, to a leaf: the behaviour ended.
+    Finished(Outcome),
+    /// From the agent, to a HOLD leaf: the behaviour is now holding its object.
+    HoldStarted,
+    /// From the parent, to a HOLD leaf: the hold may end.
+    ReleaseHold,
+    /// From a peer, through the agent.
+    Peer {
+        /// The peer's agent.
+        from: AgentIx,
+        /// The message.
+        msg: PeerMsg,
+    },
+    /// From the agent after a restart: your parent (`None` keeps it) or one child was replaced.
+    Rewire {
+        /// The new parent reference.
+        parent: Option<ActorRef<NodeMsg>>,
+        /// A child index and its new reference.
+        child: Option<(usize, ActorRef<NodeMsg>)>,
+    },
+    /// From the agent, to a restarted node: ask everyone around for what you may have missed.
+    Resync,
+    /// From a restarted child: send me my activation again.
+    ResendActivation {
+        /// Which child asks.
+        child: usize,
+    },
+    /// From a restarted parent: send me your status again.
+    ResendStatus,
+    /// Fault injection (tests and chaos runs): fail now, as a crashing actor would.
+    Fault,
+}
+
+/// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
+#[derive(Debug)]
+pub enum AgentMsg {
+    /// Something changed that may make a leaf available: decide again if the arm is free.
+    Wake,
+    /// The root's answer for decision round `round`.
+    RoundResult {
+        /// The round.
+        round: u64,
+        /// The best leaf, if any.
+        offer: Option<Offer>,
+    },
+    /// The leaf's ancestors are acquired (ORs committed to its branch).
+    Acquired {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// The acquisition failed (the leaf is no longer free, or an OR went another way).
+    AcquireFailed {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// The leaf's claim was settled.
+    ClaimSettled {
+        /// The acquisition.
+        acq: u64,
+        /// Whether this agent won the leaf.
+        won: bool,
+    },
+    /// The behaviour of leaf `leaf` ended.
+    BehaviourEnded {
+        /// The leaf.
+        leaf: NodeId,
+        /// How it ended.
+        outcome: Outcome,
+    },
+    /// The behaviour of leaf `leaf` finished one step.
+    Step {
+        /// The leaf.
+        leaf: NodeId,
+        /// The step's name.
+        step: String,
+    },
+    /// The HOLD behaviour of leaf `leaf` is now holding.
+    Holding {
+        /// The leaf.
+        leaf: NodeId,
+    },
+    /// The HOLD leaf `leaf` was told the hold may end.
+    ReleaseHold {
+        /// The leaf.
+        leaf: NodeId,
+    },
+    /// The root node is done on this agent.
+    RootDone,
+    /// A message from a peer agent, for one of this agent's nodes.
+    Peer(PeerEnvelope),
+    /// Fault injection: make the node at `node` fail.
+    InjectFault {
+        /// The node.
+        node: NodeId,
+    },
+}

@@ -1,0 +1,84 @@
+//! Where a run's events go: a channel drained into the run's [`Trace`], an optional live
+//! listener (for streaming JSON lines in real time), and a `tracing` event for each.
+
+use crate::trace::{Event, EventKind, NodeState};
+use crate::task::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use tokio::sync::mpsc;
+use tokio::time::Instant;
+
+/// A live listener for events, called as each happens.
+pub type Listener = Arc<dyn Fn(&Event) + Send + Sync>;
+
+/// The shared sink every actor of a run records into. Cloning is cheap.
+#[derive(Clone)]
+pub struct Recorder {
+    start: Instant,
+    events: mpsc::UnboundedSender<Event>,
+    listener: Option<Listener>,
+    messages: Arc<AtomicU64>,
+}
+
+impl Recorder {
+    /// A recorder whose clock starts now; returns the receiving end of its events.
+    pub fn new(listener: Option<Listener>) -> (Recorder, mpsc::UnboundedReceiver<Event>) {
+        let (tx, rx) = mpsc::unbounded_channel();
+        (
+            Recorder {
+                start: Instant::now(),
+                events: tx,
+                listener,
+                messages: Arc::new(AtomicU64::new(0)),
+            },
+            rx,
+        )
+    }
+
+    /// Virtual seconds since the run started.
+    pub fn now(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+
+    /// Virtual nanoseconds since the run started (for claim stamps).
+    pub fn now_nanos(&self) -> u64 {
+        u64::try_from(self.start.elapsed().as_nanos()).unwrap_or(u64::MAX)
+    }
+
+    /// Counts one node message handled.
+    pub fn count_message(&self) {
+        self.messages.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Node messages handled so far.
+    pub fn messages(&self) -> u64 {
+        self.messages.load(Ordering::Relaxed)
+    }
+
+    /// Records a node's state change.
+    pub fn state(&self, agent: &str, path: &Path, node: &str, state: NodeState) {
+        tracing::debug!(target: "grove::trace", t = self.now(), agent, path = %path, node, state = %state, "node state");
+        self.record(agent, path, EventKind::State {
+            node: node.to_string(),
+            state,
+        });
+    }
+
+    /// Records any event.
+    pub fn record(&self, agent: &str, path: &Path, kind: EventKind) {
+        if !matches!(kind, EventKind::State { .. }) {
+            tracing::debug!(target: "grove::trace", t = self.now(), agent, path = %path, event = ?kind, "event");
+        }
+        let event = Event {
+            t: self.now(),
+            agent: agent.to_string(),
+            path: path.clone(),
+            kind,
+        };
+        if let Some(listener) = &self.listener {
+            listener(&event);
+        }
+        // The receiver lives as long as the run; after it, events have nowhere to go.
+        let _ = self.events.send(event);
+    }
+}

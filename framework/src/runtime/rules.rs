@@ -1,0 +1,83 @@
+//! The rules of goal nodes, as a trait users can implement for goal kinds of their own.
+//!
+//! A goal node's actor keeps its children's status and asks its [`GoalRule`] which children
+//! to activate and whether it is done. The built-in rules (THEN, AND, OR, WHILE) live in the
+//! `grove-nodes` crate, one file each; the runtime knows nothing of them but this trait.
+
+use crate::task::GoalKind;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// What a goal node knows of one child.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ChildStatus {
+    /// The child is done (by this agent or a peer).
+    pub done: bool,
+    /// An agent of the team is holding the child's object in place (a HOLD leaf that has
+    /// started holding; for goal nodes, any child holding).
+    pub holding: bool,
+}
+
+/// A goal node's view of its children when its rule decides.
+#[derive(Clone, Copy, Debug)]
+pub struct GoalView<'a> {
+    /// Each child's status, in the order written.
+    pub children: &'a [ChildStatus],
+    /// For exclusive rules (OR): the child the team has committed to, if it has.
+    pub committed: Option<usize>,
+    /// Which children are HOLD behaviour leaves.
+    pub holds: &'a [bool],
+}
+
+/// The rules of one kind of goal node.
+pub trait GoalRule: Send + Sync + 'static {
+    /// Writes into `active[i]` whether child `i` should be active now, given that the node
+    /// itself is active. `active` has one entry per child, all `false` on entry.
+    fn activate(&self, view: &GoalView<'_>, active: &mut [bool]);
+    /// Whether the node is done.
+    fn done(&self, view: &GoalView<'_>) -> bool;
+    /// Whether the team must agree on one child before any leaf in it starts (OR). The runtime
+    /// then runs the commitment protocol and fills [`GoalView::committed`].
+    fn exclusive(&self) -> bool {
+        false
+    }
+    /// For WHILE-like rules: when true, the node tells its HOLD children that the hold may end.
+    fn release_holds(&self, _view: &GoalView<'_>) -> bool {
+        false
+    }
+}
+
+/// Which rule governs which goal kind.
+#[derive(Clone, Default)]
+pub struct RuleBook {
+    rules: HashMap<GoalKind, Arc<dyn GoalRule>>,
+}
+
+impl RuleBook {
+    /// An empty book (see `grove_nodes::standard_rules` for THEN, AND, OR, WHILE).
+    pub fn new() -> RuleBook {
+        RuleBook::default()
+    }
+
+    /// Governs goal nodes of `kind` with `rule`.
+    pub fn with(mut self, kind: GoalKind, rule: Arc<dyn GoalRule>) -> RuleBook {
+        self.rules.insert(kind, rule);
+        self
+    }
+
+    /// The rule for `kind`, if the book has one.
+    pub fn get(&self, kind: &GoalKind) -> Option<&Arc<dyn GoalRule>> {
+        self.rules.get(kind)
+    }
+
+    /// The head words of the custom kinds in the book, for reading trees that use them.
+    pub fn custom_heads(&self) -> Vec<&str> {
+        self.rules
+            .keys()
+            .filter_map(|k| match k {
+                GoalKind::Custom(name) => Some(name.as_str()),
+                _ => None,
+            })
+            .collect()
+    }
+}

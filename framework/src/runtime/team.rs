@@ -1,0 +1,366 @@
+//! A team run: spawn every agent (and through it every node actor), let them work, and collect
+//! what happened. Nothing here schedules: once spawned, the agents decide alone.
+
+use super::agent::{AgentActor, AgentArgs};
+use super::behaviour::{BehaviourBook, Body};
+use super::node::AgentContext;
+use super::protocol::{AgentIx, AgentMsg};
+use super::record::{Listener, Recorder};
+use super::rules::RuleBook;
+use super::transport::{Delays, LocalNetwork, PeerTransport};
+use crate::task::{GoalKind, Node, NodeId, Path, Tree};
+use crate::trace::Trace;
+use ractor::{Actor, ActorRef};
+use std::sync::Arc;
+use std::time::Duration;
+use thiserror::Error;
+use tokio::sync::mpsc;
+
+/// One member of a team: its name and its body.
+#[derive(Clone)]
+pub struct Member {
+    /// The agent's name (`robot1`, `pr2-1`).
+    pub name: String,
+    /// Its body: perception and arm.
+    pub body: Arc<dyn Body>,
+}
+
+/// A node actor to make fail at a virtual time, to prove that supervision restarts it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fault {
+    /// When, in virtual time from the start.
+    pub at: Duration,
+    /// Which agent (index in the team).
+    pub agent: usize,
+    /// Which node.
+    pub path: Path,
+}
+
+/// Why a team could not run a task.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The team has no members.
+    #[error("the team has no agents")]
+    NoAgents,
+    /// Two members share a name.
+    #[error("two agents are named `{0}`")]
+    DuplicateName(String),
+    /// A goal kind in the tree has no rule in the rule book.
+    #[error("node {path}: no rule for goal kind `{kind}`")]
+    UnknownGoal {
+        /// Where.
+        path: Path,
+        /// The kind's head word.
+        kind: String,
+    },
+    /// No agent of the team can carry out a leaf.
+    #[error("node {path} {leaf}: no agent of the team can do it ({why})")]
+    Unable {
+        /// Where.
+        path: Path,
+        /// The leaf.
+        leaf: String,
+        /// Why.
+        why: String,
+    },
+    /// A WHILE that the team cannot carry out.
+    #[error("node {path}: {why}")]
+    While {
+        /// Where.
+        path: Path,
+        /// Why.
+        why: String,
+    },
+    /// An actor could not be spawned.
+    #[error("could not start the team: {0}")]
+    Spawn(String),
+}
+
+/// What a run gives back.
+#[derive(Debug)]
+pub struct RunReport {
+    /// Every event, in order.
+    pub trace: Trace,
+    /// Whether every agent saw the whole task done before the time limit.
+    pub completed: bool,
+    /// Virtual seconds from start to the last agent seeing the task done (or to the limit).
+    pub makespan: f64,
+    /// Node messages handled, over all agents.
+    pub messages: u64,
+    /// Actors in the run: one per node per agent, plus the agents.
+    pub actors: usize,
+}
+
+/// A team ready to carry out tasks.
+#[derive(Clone)]
+pub struct Team {
+    members: Vec<Member>,
+    rules: RuleBook,
+    behaviours: BehaviourBook,
+    delays: Option<Delays>,
+    faults: Vec<Fault>,
+    limit: Duration,
+    listener: Option<Listener>,
+}
+
+impl Team {
+    /// A team with no members yet, whose goal nodes follow `rules` and whose leaves run the
+    /// behaviours of `behaviours`.
+    pub fn new(rules: RuleBook, behaviours: BehaviourBook) -> Team {
+        Team {
+            members: Vec::new(),
+            rules,
+            behaviours,
+            delays: None,
+            faults: Vec::new(),
+            limit: Duration::from_secs(24 * 3600),
+            listener: None,
+        }
+    }
+
+    /// Adds a member.
+    pub fn member(mut self, name: impl Into<String>, body: Arc<dyn Body>) -> Team {
+        self.members.push(Member {
+            name: name.into(),
+            body,
+        });
+        self
+    }
+
+    /// Delays every peer message by a seeded random time in `[min, max]`.
+    pub fn delays(mut self, delays: Delays) -> Team {
+        self.delays = Some(delays);
+        self
+    }
+
+    /// Makes a node actor fail during the run.
+    pub fn fault(mut self, fault: Fault) -> Team {
+        self.faults.push(fault);
+        self
+    }
+
+    /// Gives up when the task is not done after this much (virtual) time. Default: a day.
+    pub fn time_limit(mut self, limit: Duration) -> Team {
+        self.limit = limit;
+        self
+    }
+
+    /// Calls `listener` with every event as it happens (for live output).
+    pub fn listener(mut self, listener: Listener) -> Team {
+        self.listener = Some(listener);
+        self
+    }
+
+    /// The members.
+    pub fn members(&self) -> &[Member] {
+        &self.members
+    }
+
+    /// Checks, before anything starts, that the team can carry out `tree`: every goal kind
+    /// has a rule, every leaf has an agent able to do it, every WHILE has a holder and a
+    /// teammate.
+    pub fn check(&self, tree: &Tree) -> Result<(), RunError> {
+        if self.members.is_empty() {
+            return Err(RunError::NoAgents);
+        }
+        for (i, m) in self.members.iter().enumerate() {
+            if self.members[..i].iter().any(|o| o.name == m.name) {
+                return Err(RunError::DuplicateName(m.name.clone()));
+            }
+        }
+        for (path, node) in tree.nodes() {
+            match node {
+                Node::Goal(goal) => {
+                    if self.rules.get(&goal.kind).is_none() {
+                        return Err(RunError::UnknownGoal {
+                            path,
+                            kind: goal.kind.head().to_string(),
+                        });
+                    }
+                    if goal.kind == GoalKind::While {
+                        self.check_while(&path, node)?;
+                    }
+                }
+                Node::Leaf(leaf) => {
+                    let behaviour = self.behaviours.for_leaf(leaf);
+                    if !self
+                        .members
+                        .iter()
+                        .any(|m| behaviour.potential(leaf, m.body.as_ref()) > 0.0)
+                    {
+                        let why = if self
+                            .members
+                            .iter()
+                            .all(|m| m.body.locate(&leaf.object).is_none())
+                        {
+                            format!("no agent knows an object `{}`", leaf.object)
+                        } else {
+                            "it is out of every agent's reach or grasp".to_string()
+                        };
+                        return Err(RunError::Unable {
+                            path,
+                            leaf: leaf.to_string(),
+                            why,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_while(&self, path: &Path, node: &Node) -> Result<(), RunError> {
+        if self.members.len() < 2 {
+            return Err(RunError::While {
+                path: path.clone(),
+                why: "a WHILE needs two agents: one to hold, one to work, and the team has one"
+                    .into(),
+            });
+        }
+        let Some(hold) = node
+            .children()
+            .iter()
+            .filter_map(Node::as_leaf)
+            .find(|l| self.behaviours.for_leaf(l).holds())
+        else {
+            return Err(RunError::While {
+                path: path.clone(),
+                why: "a WHILE needs a HOLD behaviour child".into(),
+            });
+        };
+        let behaviour = self.behaviours.for_leaf(hold);
+        if !self
+            .members
+            .iter()
+            .any(|m| behaviour.potential(hold, m.body.as_ref()) > 0.0)
+        {
+            return Err(RunError::While {
+                path: path.clone(),
+                why: format!("no agent of the team can hold {}", hold.object),
+            });
+        }
+        Ok(())
+    }
+
+    /// Carries out `tree` with the whole team and returns what happened. Runs on whatever
+    /// clock the tokio runtime has: paused (virtual time) in tests and by default in the CLI.
+    pub async fn run(&self, tree: &Tree) -> Result<RunReport, RunError> {
+        self.check(tree)?;
+        let n = self.members.len();
+        let tree = Arc::new(tree.clone());
+        let (recorder, mut events) = Recorder::new(self.listener.clone());
+        let network = LocalNetwork::new(n, self.delays);
+        let transport: Arc<dyn PeerTransport> = network.clone();
+        let (done_tx, mut done_rx) = mpsc::unbounded_channel();
+        let mut agents: Vec<ActorRef<AgentMsg>> = Vec::with_capacity(n);
+        let mut handles = Vec::with_capacity(n);
+        for (i, member) in self.members.iter().enumerate() {
+            let ctx = Arc::new(AgentContext {
+                ix: AgentIx(i as u16),
+                name: member.name.clone(),
+                peers: (0..n)
+                    .filter(|&j| j != i)
+                    .map(|j| AgentIx(j as u16))
+                    .collect(),
+                transport: transport.clone(),
+                recorder: recorder.clone(),
+                body: member.body.clone(),
+            });
+            let spawned = Actor::spawn(
+                None,
+                AgentActor,
+                AgentArgs {
+                    ctx,
+                    tree: tree.clone(),
+                    rules: self.rules.clone(),
+                    behaviours: self.behaviours.clone(),
+                    done: done_tx.clone(),
+                },
+            )
+            .await;
+            match spawned {
+                Ok((agent, handle)) => {
+                    agents.push(agent);
+                    handles.push(handle);
+                }
+                Err(e) => {
+                    for a in &agents {
+                        a.stop(None);
+                    }
+                    return Err(RunError::Spawn(e.to_string()));
+                }
+            }
+        }
+        network.connect(agents.clone());
+        let ids: Vec<(Path, NodeId)> = tree
+            .nodes()
+            .into_iter()
+            .enumerate()
+            .map(|(i, (p, _))| (p, NodeId(i as u32)))
+            .collect();
+        for fault in &self.faults {
+            let Some(agent) = agents.get(fault.agent).cloned() else {
+                continue;
+            };
+            let Some(node) = ids.iter().find(|(p, _)| *p == fault.path).map(|(_, id)| *id) else {
+                continue;
+            };
+            let at = fault.at;
+            tokio::spawn(async move {
+                tokio::time::sleep(at).await;
+                let _ = agent.cast(AgentMsg::InjectFault { node });
+            });
+        }
+        let wait_all = async {
+            let mut seen = 0;
+            while seen < n {
+                if done_rx.recv().await.is_none() {
+                    break;
+                }
+                seen += 1;
+            }
+            seen == n
+        };
+        let completed = tokio::time::timeout(self.limit, wait_all)
+            .await
+            .unwrap_or(false);
+        let makespan = recorder.now();
+        let messages = recorder.messages();
+        for agent in &agents {
+            agent.stop(None);
+        }
+        for handle in handles {
+            let _ = handle.await;
+        }
+        drop(recorder);
+        let mut trace = Trace::default();
+        while let Ok(e) = events.try_recv() {
+            trace.events.push(e);
+        }
+        Ok(RunReport {
+            completed,
+            makespan,
+            messages,
+            actors: n * (tree.root.size() + 1),
+            trace,
+        })
+    }
+}
+
+/// Runs `future` on a single-threaded tokio runtime whose clock is paused: virtual time, so a
+/// ten-minute task finishes in milliseconds, the same way every time.
+pub fn block_on_virtual<F: std::future::Future>(future: F) -> std::io::Result<F::Output> {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .start_paused(true)
+        .build()?;
+    Ok(rt.block_on(future))
+}
+
+/// Runs `future` on a single-threaded tokio runtime on the wall clock (`--realtime`).
+pub fn block_on_realtime<F: std::future::Future>(future: F) -> std::io::Result<F::Output> {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()?;
+    Ok(rt.block_on(future))
+}

@@ -1,0 +1,62 @@
+//! HOLD: pick an object up and keep it in place while the team works on it.
+//!
+//! Steps: the four pick steps, then `hold` (move to the hold pose), then the behaviour reports
+//! `holding` and waits — the agent stays working, and takes no other leaf — until its WHILE
+//! says the action is done; then the four put steps (to the object's destination, or back
+//! where it was).
+
+use super::pick_and_place::{failed, fitness, pick, put, Weights};
+use grove_framework::runtime::{Act, Behaviour, Body, BoxFuture, Outcome};
+use grove_framework::task::Leaf;
+
+/// The hold behaviour.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Hold {
+    /// The fitness weights.
+    pub weights: Weights,
+}
+
+impl Hold {
+    /// A hold with these weights.
+    pub fn new(weights: Weights) -> Hold {
+        Hold { weights }
+    }
+}
+
+impl Behaviour for Hold {
+    fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
+        fitness(self.weights, &leaf.object, body)
+    }
+
+    fn holds(&self) -> bool {
+        true
+    }
+
+    fn perform(&self, mut act: Act) -> BoxFuture<'static, Outcome> {
+        Box::pin(async move {
+            let object = act.leaf.object.clone();
+            let Some(start) = act.body.locate(&object) else {
+                return Outcome::Failed {
+                    reason: format!("unknown object `{object}`"),
+                    grasp: false,
+                };
+            };
+            if let Err(e) = pick(&act, &object).await {
+                let _ = act.body.open_gripper().await;
+                return failed(e);
+            }
+            let pose = act.body.hold_pose(&object).unwrap_or(start);
+            if let Err(e) = act.body.move_to(pose).await {
+                return failed(e);
+            }
+            act.step("hold");
+            act.holding();
+            act.released().await;
+            let to = act.body.destination(&act.leaf).unwrap_or(start);
+            match put(&act, to).await {
+                Ok(()) => Outcome::Done,
+                Err(e) => failed(e),
+            }
+        })
+    }
+}

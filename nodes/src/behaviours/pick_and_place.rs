@@ -1,0 +1,133 @@
+//! PickAndPlace: the dissertation's eight-step behaviour.
+//!
+//! Steps, each an event (`above_pick`, `pick`, `close`, `above_pick`, `above_place`, `place`,
+//! `open`, `above_place`): move above the object, down to it, close the gripper, lift, move
+//! above the destination, down, open, lift. Each motion takes the time the body says
+//! (distance / arm speed in the simulator).
+//!
+//! Potential (equation 7.1 with a bounded distance score): `w_d · distance_score + w_g ·
+//! grasp_score`, both in `[0, 1]`; 0 when the object is out of reach, or (when grasp counts,
+//! `w_g > 0`) when no grasp is possible.
+
+use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Outcome};
+use grove_framework::task::Leaf;
+use nalgebra::{Point3, Vector3};
+
+/// Height above an object or spot from which the gripper approaches it, in metres.
+pub const HOVER: f32 = 0.15;
+
+/// How much distance and grasp quality count in an agent's fitness (equation 7.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    /// Weight of the bounded distance score.
+    pub distance: f64,
+    /// Weight of the grasp score; 0 allocates by distance alone.
+    pub grasp: f64,
+}
+
+impl Default for Weights {
+    /// Distance and grasp count equally.
+    fn default() -> Weights {
+        Weights {
+            distance: 1.0,
+            grasp: 1.0,
+        }
+    }
+}
+
+/// The fitness of `body` for acting on `object`, by `weights`; 0 when it cannot.
+pub fn fitness(weights: Weights, object: &str, body: &dyn Body) -> f64 {
+    let Some(cap) = body.capability(object) else {
+        return 0.0;
+    };
+    if !cap.reachable || (weights.grasp > 0.0 && cap.grasp_score <= 0.0) {
+        return 0.0;
+    }
+    weights.distance * cap.distance_score + weights.grasp * cap.grasp_score
+}
+
+/// The pick-and-place behaviour.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PickAndPlace {
+    /// The fitness weights.
+    pub weights: Weights,
+}
+
+impl PickAndPlace {
+    /// A pick-and-place with these weights.
+    pub fn new(weights: Weights) -> PickAndPlace {
+        PickAndPlace { weights }
+    }
+}
+
+pub(crate) fn above(p: Point3<f32>) -> Point3<f32> {
+    p + Vector3::new(0.0, 0.0, HOVER)
+}
+
+pub(crate) fn failed(e: BodyError) -> Outcome {
+    let grasp = matches!(e, BodyError::GraspFailed { .. });
+    Outcome::Failed {
+        reason: e.to_string(),
+        grasp,
+    }
+}
+
+/// Picks `object` up: above it, down, close, back up (four steps).
+pub(crate) async fn pick(act: &Act, object: &str) -> Result<(), BodyError> {
+    let at = act
+        .body
+        .locate(object)
+        .ok_or_else(|| BodyError::UnknownObject(object.to_string()))?;
+    act.body.move_to(above(at)).await?;
+    act.step("above_pick");
+    act.body.move_to(at).await?;
+    act.step("pick");
+    act.body.close_gripper(object).await?;
+    act.step("close");
+    act.body.move_to(above(at)).await?;
+    act.step("above_pick");
+    Ok(())
+}
+
+/// Puts what the gripper holds down at `to`: above it, down, open, back up (four steps).
+pub(crate) async fn put(act: &Act, to: Point3<f32>) -> Result<(), BodyError> {
+    act.body.move_to(above(to)).await?;
+    act.step("above_place");
+    act.body.move_to(to).await?;
+    act.step("place");
+    act.body.open_gripper().await?;
+    act.step("open");
+    act.body.move_to(above(to)).await?;
+    act.step("above_place");
+    Ok(())
+}
+
+impl Behaviour for PickAndPlace {
+    fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
+        if body.destination(leaf).is_none() {
+            return 0.0;
+        }
+        fitness(self.weights, &leaf.object, body)
+    }
+
+    fn perform(&self, act: Act) -> BoxFuture<'static, Outcome> {
+        Box::pin(async move {
+            let object = act.leaf.object.clone();
+            let Some(to) = act.body.destination(&act.leaf) else {
+                return Outcome::Failed {
+                    reason: format!("nowhere to put {object}"),
+                    grasp: false,
+                };
+            };
+            if let Err(e) = pick(&act, &object).await {
+                // Let go of anything half-grasped before giving the leaf up.
+                let _ = act.body.open_gripper().await;
+                return failed(e);
+            }
+            match put(&act, to).await {
+                Ok(()) => Outcome::Done,
+                Err(e) => failed(e),
+            }
+        })
+    }
+}
