@@ -18,6 +18,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Carry a task out with a team of simulated robots.
+    Run(commands::run::Args),
+    /// Run the tea-time task with two robots and draw its timing diagram.
+    Demo(commands::demo::Args),
     /// Print a tree as indented text, or as Graphviz DOT.
     Show(commands::show::Args),
     /// Turn one English instruction into a task tree.
@@ -32,7 +36,18 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Logs go to standard error, so `--json` output stays clean. RUST_LOG=grove=debug shows
+    // every node event as a structured tracing event.
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .init();
     let result = match cli.command {
+        Command::Run(args) => commands::run::run(args),
+        Command::Demo(args) => commands::demo::run(args),
         Command::Show(args) => commands::show::run(args),
         Command::Parse(args) => commands::parse::run(args),
         Command::Teach(args) => commands::teach::run(args),

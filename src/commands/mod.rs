@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod demo;
 pub mod learn;
 pub mod parse;
+pub mod run;
 pub mod show;
 pub mod tasks;
 pub mod teach;

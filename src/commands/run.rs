@@ -1,0 +1,167 @@
+//! `grove run`: carry a task out with a team of simulated robots (contract in CONTRACTS.md).
+
+use anyhow::Context;
+use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
+use grove_framework::picture;
+use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, RunReport};
+use grove_framework::task::{write_atomically, Tree};
+use grove_framework::trace::Event;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Arguments of `grove run`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The task: a tree in notation, or a task file (YAML/JSON).
+    #[arg(long, conflicts_with = "scenario", required_unless_present = "scenario")]
+    pub task: Option<String>,
+    /// A scenario file: task, team and objects (YAML/JSON).
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// The team: a count of generic robots (2), or built-in profiles (pr2,baxter).
+    #[arg(long)]
+    pub robots: Option<String>,
+    /// The seed of the generated world and of grasp outcomes.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Allocate by `distance` alone, or by distance and `grasp` score (equation 7.1).
+    #[arg(long, value_enum, default_value_t = MetricArg::Grasp)]
+    pub metric: MetricArg,
+    /// Print JSON Lines, one per node state change (and other events), nothing else.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the JSON Lines to this file.
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+    /// Write the timing diagram (SVG) to this file.
+    #[arg(long)]
+    pub diagram: Option<PathBuf>,
+    /// Run on the wall clock instead of virtual time.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Delay each peer message by a seeded random time up to this many milliseconds.
+    #[arg(long, value_name = "MS")]
+    pub max_delay: Option<u64>,
+}
+
+/// The allocation metric, on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MetricArg {
+    /// Distance alone.
+    Distance,
+    /// Distance and grasp score.
+    Grasp,
+}
+
+impl From<MetricArg> for Metric {
+    fn from(m: MetricArg) -> Metric {
+        match m {
+            MetricArg::Distance => Metric::Distance,
+            MetricArg::Grasp => Metric::Grasp,
+        }
+    }
+}
+
+/// Builds the setup a run's arguments describe.
+pub fn setup(
+    task: Option<&str>,
+    scenario: Option<&PathBuf>,
+    robots: Option<&str>,
+    seed: Option<u64>,
+    metric: Metric,
+) -> anyhow::Result<Setup> {
+    let robots = robots.map(robots_from_arg).transpose()?;
+    if let Some(path) = scenario {
+        let scn = Scenario::load(path)?;
+        return Ok(Setup::from_scenario(
+            &scn,
+            &path.display().to_string(),
+            robots,
+            seed,
+            metric,
+        )?);
+    }
+    let tree: Tree = super::read_tree(task.unwrap_or_default())?;
+    let robots = match robots {
+        Some(r) => r,
+        None => robots_from_arg("2")?,
+    };
+    Ok(Setup::generated(tree, &robots, seed.unwrap_or(1), metric)?)
+}
+
+/// Runs `grove run`.
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let setup = setup(
+        args.task.as_deref(),
+        args.scenario.as_ref(),
+        args.robots.as_deref(),
+        args.seed,
+        args.metric.into(),
+    )?;
+    let report = execute(&setup, &args)?;
+    finish(&setup, &report, &args)
+}
+
+fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
+    let json = args.json;
+    let seed = args.seed.unwrap_or(1);
+    let max_delay = args.max_delay;
+    let job = async move {
+        setup
+            .run(|mut team| {
+                if json {
+                    team = team.listener(Arc::new(|e: &Event| {
+                        let mut out = std::io::stdout().lock();
+                        let _ = writeln!(out, "{}", e.to_json_line());
+                    }));
+                }
+                if let Some(ms) = max_delay {
+                    team = team.delays(Delays {
+                        min: Duration::ZERO,
+                        max: Duration::from_millis(ms),
+                        seed,
+                    });
+                }
+                team
+            })
+            .await
+    };
+    let result = if args.realtime {
+        block_on_realtime(job)
+    } else {
+        block_on_virtual(job)
+    }
+    .context("could not start the runtime")?;
+    let (report, _world) = result?;
+    Ok(report)
+}
+
+fn finish(setup: &Setup, report: &RunReport, args: &Args) -> anyhow::Result<ExitCode> {
+    if let Some(path) = &args.trace {
+        write_atomically(path, report.trace.to_json_lines().as_bytes())
+            .with_context(|| format!("writing the trace to {}", path.display()))?;
+    }
+    if let Some(path) = &args.diagram {
+        let svg = picture::timing_svg(&setup.tree, &report.trace);
+        write_atomically(path, svg.as_bytes())
+            .with_context(|| format!("writing the diagram to {}", path.display()))?;
+    }
+    if !args.json {
+        print!("{}", picture::timeline_text(&report.trace));
+        if let Some(path) = &args.diagram {
+            println!("timing diagram: {}", path.display());
+        }
+    }
+    if report.completed {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        eprintln!(
+            "grove: the task was not finished after {:.1} virtual seconds",
+            report.makespan
+        );
+        Ok(ExitCode::FAILURE)
+    }
+}
