@@ -71,24 +71,29 @@ use crate::task::Tree;
 use crate::trace::Trace;
 
 /// What to check beyond the rules that hold at every moment of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Options {
     /// Require rule (f): the task complete, everyone informed, nobody still working. Off for
     /// runs stopped early.
     pub require_completion: bool,
+    /// The agents known to take part. An agent that logged nothing at all is invisible in the
+    /// trace; naming the team makes rule (f) require that it, too, learned every leaf. Empty:
+    /// the team is the agents that appear in the trace.
+    pub team: Vec<String>,
 }
 
 impl Default for Options {
     fn default() -> Options {
         Options {
             require_completion: true,
+            team: Vec::new(),
         }
     }
 }
 
 /// Checks a finished run against every rule, completion included.
 pub fn check(tree: &Tree, trace: &Trace) -> Verdict {
-    check_with(tree, trace, Options::default())
+    check_with(tree, trace, &Options::default())
 }
 
 /// Checks a run that may have been stopped early: every rule but completion (f).
@@ -96,15 +101,16 @@ pub fn check_partial(tree: &Tree, trace: &Trace) -> Verdict {
     check_with(
         tree,
         trace,
-        Options {
+        &Options {
             require_completion: false,
+            ..Options::default()
         },
     )
 }
 
 /// Checks a run with the given options.
-pub fn check_with(tree: &Tree, trace: &Trace, options: Options) -> Verdict {
-    let run = run::Run::read(tree, trace);
+pub fn check_with(tree: &Tree, trace: &Trace, options: &Options) -> Verdict {
+    let run = run::Run::read(tree, trace, &options.team);
     let mut out = run.problems.clone();
     let whiles = hold::Whiles::find(&run, &mut out);
     leaves::once(&run, &mut out);
@@ -147,5 +153,7 @@ pub fn check_with(tree: &Tree, trace: &Trace, options: Options) -> Verdict {
     }
 }
 
+#[cfg(test)]
+mod random_runs;
 #[cfg(test)]
 mod tests;

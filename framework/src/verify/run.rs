@@ -90,7 +90,9 @@ pub(crate) struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    pub fn read(tree: &'a Tree, trace: &'a Trace) -> Run<'a> {
+    /// Reads the trace; `team` names agents known to take part even if they logged nothing
+    /// (they come first, in that order).
+    pub fn read(tree: &'a Tree, trace: &'a Trace, team: &'a [String]) -> Run<'a> {
         let nodes = index_tree(tree);
         let by_path: HashMap<&[usize], usize> = nodes
             .iter()
@@ -99,6 +101,12 @@ impl<'a> Run<'a> {
             .collect();
         let mut agent_ids: HashMap<&str, usize> = HashMap::new();
         let mut agents: Vec<String> = Vec::new();
+        for name in team {
+            if !agent_ids.contains_key(name.as_str()) {
+                agent_ids.insert(name.as_str(), agents.len());
+                agents.push(name.clone());
+            }
+        }
         let mut slots: HashMap<(usize, usize), Slot> = HashMap::new();
         let mut attempts: Vec<Rec> = Vec::new();
         let mut peer_dones: Vec<(usize, usize, usize)> = Vec::new();

@@ -782,3 +782,21 @@ fn a_big_run_is_checked_quickly() {
     // Generous bound (debug build, shared machine): quadratic work would take minutes.
     assert!(took.as_secs() < 10, "took {took:?}");
 }
+
+#[test]
+fn a_named_team_member_that_logged_nothing_never_learned() {
+    let mut r = Run::new("(PLACE cup)", &["r1"]);
+    r.does("r1", &[], 0.0, 1.0);
+    assert!(r.check().is_ok());
+    let options = Options {
+        team: vec!["r1".into(), "r2".into()],
+        ..Options::default()
+    };
+    let v = check_with(&r.tree, &r.trace(), &options);
+    assert!(
+        matches!(&only(&v, Rule::Completion)[..], [Violation::NotLearned { agents, .. }]
+            if agents == &[("r2".to_string(), None)]),
+        "{v}"
+    );
+    assert_eq!(v.summary.agents, vec!["r1", "r2"]);
+}

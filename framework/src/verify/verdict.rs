@@ -552,7 +552,8 @@ impl fmt::Display for Violation {
 pub struct Summary {
     /// Events in the trace.
     pub events: usize,
-    /// The agents, in order of first appearance.
+    /// The agents: the named team (see [`super::Options::team`]), then the others in order of
+    /// first appearance in the trace.
     pub agents: Vec<String>,
     /// Leaves in the tree.
     pub leaves: usize,
