@@ -1,1 +1,40 @@
-//! grove-dialogue
+//! # grove-dialogue
+//!
+//! Teaching a robot by instruction (chapter 4 and section 8.2 of the dissertation): English
+//! sentences become task trees, a dialogue collects them into named tasks, and a library
+//! folder keeps those tasks.
+//!
+//! * [`parse`] / [`parse_instruction`] — one instruction to a [`Tree`](grove_framework::Tree):
+//!   `"Place the pink bar on the green leg while holding the yellow bar"` →
+//!   `(WHILE (PLACE pink_bar green_leg on) (HOLD yellow_bar))`. The grammar is in
+//!   [`grammar`]; its word lists in [`lexicon`]. Our own deterministic code: no external
+//!   grammar engine, no panics, located errors ([`InstructionError`]).
+//! * [`Conversation`] — the teaching dialogue of tables 4.1 and 4.2 as a state machine, and
+//!   [`DialogueManager`] — the same as a ractor actor, one message enum ([`DialogueMsg`]).
+//!   It carries tasks out through a [`TaskRunner`], which the runtime provides.
+//! * [`Library`] — stored tasks, one YAML file each, written atomically.
+//!
+//! ```text
+//!  human line ──▶ DialogueManager (actor) ──▶ Conversation ──▶ parse_instruction ──▶ Tree
+//!                                                  │  store ──▶ Library (folder of YAML)
+//!                                                  └─ run   ──▶ TaskRunner (simulator, robot)
+//! ```
+#![warn(missing_docs)]
+
+mod error;
+pub mod grammar;
+mod known;
+pub mod lexicon;
+pub mod library;
+mod manager;
+pub mod runner;
+pub mod teach;
+mod words;
+
+pub use error::{InstructionError, Place, Problem};
+pub use grammar::{parse, parse_instruction, Instruction};
+pub use known::{KnownTasks, NoTasks};
+pub use library::{check_name, default_dir, Library, LibraryError, LoadProblem, Stored};
+pub use manager::{DialogueError, DialogueHandle, DialogueManager, DialogueMsg, Voice};
+pub use runner::{PrintingRunner, RecordingRunner, TaskRunner};
+pub use teach::Conversation;

@@ -1,0 +1,46 @@
+//! The tasks an instruction may name: "sandwich and tea" (table 4.2).
+
+use grove_framework::task::Tree;
+use std::collections::{BTreeMap, HashMap};
+
+/// A lookup of the tasks already learned, by name. Names are lower-case words joined by `_`
+/// (`tea_time`); the instruction "tea time" (or "tea-time") names `tea_time`.
+pub trait KnownTasks {
+    /// The tree of the task called `name`, if there is one.
+    fn task(&self, name: &str) -> Option<&Tree>;
+    /// Every known name, sorted, for messages.
+    fn names(&self) -> Vec<String>;
+}
+
+/// No tasks at all: for parsing an instruction on its own.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoTasks;
+
+impl KnownTasks for NoTasks {
+    fn task(&self, _name: &str) -> Option<&Tree> {
+        None
+    }
+    fn names(&self) -> Vec<String> {
+        Vec::new()
+    }
+}
+
+impl KnownTasks for BTreeMap<String, Tree> {
+    fn task(&self, name: &str) -> Option<&Tree> {
+        self.get(name)
+    }
+    fn names(&self) -> Vec<String> {
+        self.keys().cloned().collect()
+    }
+}
+
+impl KnownTasks for HashMap<String, Tree> {
+    fn task(&self, name: &str) -> Option<&Tree> {
+        self.get(name)
+    }
+    fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.keys().cloned().collect();
+        names.sort();
+        names
+    }
+}
