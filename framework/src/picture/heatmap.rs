@@ -67,7 +67,8 @@ pub fn heatmap_svg(title: &str, rows: &[String], columns: usize, counts: &[Vec<u
     let grid_h = rows.len() as f64 * CELL_H;
     let scale_x = grid_x + grid_w + 28.0;
     let scale_h = grid_h.max(120.0);
-    let width = (scale_x + 90.0).max(grid_x + 200.0);
+    let title_w = title.chars().count() as f64 * 8.6 + 40.0;
+    let width = (scale_x + 90.0).max(grid_x + 200.0).max(title_w);
     let height = top + scale_h.max(grid_h) + 64.0;
 
     let mut out = String::new();

@@ -359,3 +359,47 @@ fn the_timeline_leaves_out_goal_nodes() {
         "    0.00 s  r1  starts (PLACE cup)\n    1.00 s  r1  finishes (PLACE cup)\nmakespan 1.00 s; leaves finished: r1 1; failures: 0\n"
     );
 }
+
+#[test]
+fn the_timeline_names_behaviour_failures_and_restarts() {
+    let tree = parse("(PLACE cup)").expect("tree");
+    let at = |t: f64, kind: EventKind| Event {
+        t,
+        agent: "r1".into(),
+        path: Path::root(),
+        kind,
+    };
+    let trace = Trace {
+        events: vec![
+            state(0.0, "r1", &tree, &[], NodeState::Working),
+            at(
+                1.0,
+                EventKind::BehaviourFailed {
+                    reason: "out of reach".into(),
+                },
+            ),
+            at(1.5, EventKind::Restarted),
+            state(2.0, "r1", &tree, &[], NodeState::Inactive),
+        ],
+    };
+    let text = timeline_text(&trace);
+    assert!(
+        text.contains("    1.00 s  r1  behaviour failed (PLACE cup): out of reach\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("    1.50 s  r1  restarted (PLACE cup)\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("    2.00 s  r1  gives up (PLACE cup) (inactive)\n"),
+        "{text}"
+    );
+    assert!(
+        text.ends_with("leaves finished: r1 0; failures: 1\n"),
+        "{text}"
+    );
+    let svg = timing_svg(&tree, &trace);
+    well_formed(&svg).unwrap_or_else(|e| panic!("{e}"));
+    assert!(svg.contains("behaviour failed: out of reach at 1.00 s"));
+}
