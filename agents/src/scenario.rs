@@ -31,11 +31,11 @@ use thiserror::Error;
 /// Distance from the table's centre to each robot's base, in metres.
 pub const BASE_RADIUS: f32 = 0.6;
 /// Objects are generated within this half-width (x) of the table's centre.
-pub const TABLE_HALF_X: f32 = 0.4;
+pub const TABLE_HALF_X: f32 = 0.45;
 /// Objects are generated within this half-depth (y) of the table's centre.
-pub const TABLE_HALF_Y: f32 = 0.25;
+pub const TABLE_HALF_Y: f32 = 0.3;
 /// The least distance between generated spots (object and goal centres).
-pub const SPACING: f32 = 0.11;
+pub const SPACING: f32 = 0.08;
 
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize)]

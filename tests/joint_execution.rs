@@ -1,0 +1,121 @@
+//! Property test: random trees, worlds, team sizes and message delays, judged by the
+//! independent checker (`grove_framework::verify`), which knows nothing of the executor.
+
+use grove_agents::{robots_from_arg, Metric, Setup};
+use grove_framework::runtime::{block_on_virtual, Delays};
+use grove_framework::task::{GoalKind, Leaf, Node, Tree};
+use grove_framework::verify;
+use proptest::prelude::*;
+use std::time::Duration;
+
+/// The shape of a tree; objects are named afterwards so that each appears once.
+#[derive(Clone, Debug)]
+enum Shape {
+    Leaf { target: bool },
+    Goal(u8, Vec<Shape>),
+}
+
+fn shape() -> impl Strategy<Value = Shape> {
+    let leaf = prop_oneof![
+        4 => Just(Shape::Leaf { target: false }),
+        1 => Just(Shape::Leaf { target: true }),
+    ];
+    leaf.prop_recursive(4, 20, 4, |inner| {
+        (0u8..3, prop::collection::vec(inner, 2..=4)).prop_map(|(k, c)| Shape::Goal(k, c))
+    })
+}
+
+fn leaves(s: &Shape) -> usize {
+    match s {
+        Shape::Leaf { .. } => 1,
+        Shape::Goal(_, c) => c.iter().map(leaves).sum(),
+    }
+}
+
+fn build(s: &Shape, next: &mut usize) -> Node {
+    match s {
+        Shape::Leaf { target } => {
+            let i = *next;
+            *next += 1;
+            if *target {
+                Node::Leaf(Leaf::placed("PLACE", format!("o{i}"), format!("t{i}"), "next+to"))
+            } else {
+                Node::Leaf(Leaf::new("PLACE", format!("o{i}")))
+            }
+        }
+        Shape::Goal(k, children) => {
+            let kind = [GoalKind::Then, GoalKind::And, GoalKind::Or][*k as usize].clone();
+            Node::goal(kind, children.iter().map(|c| build(c, next)).collect())
+        }
+    }
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(500)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
+
+    #[test]
+    fn joint_execution_keeps_every_constraint(
+        shape in shape().prop_filter("at most 20 leaves", |s| leaves(s) <= 20),
+        agents in 1usize..=5,
+        seed in any::<u64>(),
+        max_delay_ms in prop_oneof![Just(0u64), 1u64..300],
+    ) {
+        let tree = Tree::new(build(&shape, &mut 0));
+        let robots = robots_from_arg(&agents.to_string()).unwrap();
+        let setup = Setup::generated(tree.clone(), &robots, seed, Metric::Grasp)
+            .map_err(|e| TestCaseError::fail(format!("setup: {e}")))?;
+        let (report, _) = block_on_virtual(setup.run(|team| if max_delay_ms > 0 {
+            team.delays(Delays { min: Duration::ZERO, max: Duration::from_millis(max_delay_ms), seed })
+        } else { team }))
+        .unwrap()
+        .map_err(|e| TestCaseError::fail(format!("run: {e}")))?;
+        prop_assert!(report.completed, "not completed: {tree} with {agents} agents");
+        let verdict = verify::check(&tree, &report.trace);
+        prop_assert!(verdict.is_ok(), "{tree} with {agents} agents, delay {max_delay_ms} ms:\n{verdict}");
+    }
+}
+
+/// The checker is not a rubber stamp: the same real trace, tampered with, is rejected.
+#[test]
+fn the_checker_catches_a_leaf_done_twice_in_a_real_trace() {
+    use grove_framework::trace::{EventKind, NodeState};
+    let tree = grove_framework::parse("(THEN (PLACE a) (AND (PLACE b) (PLACE c)))").unwrap();
+    let robots = robots_from_arg("2").unwrap();
+    let setup = Setup::generated(tree.clone(), &robots, 5, Metric::Grasp).unwrap();
+    let (report, _) = block_on_virtual(setup.run(|t| t)).unwrap().unwrap();
+    assert!(verify::check(&tree, &report.trace).is_ok());
+    // Replay robot1's execution of (PLACE a) as robot2's too.
+    let mut trace = report.trace.clone();
+    let copies: Vec<_> = trace
+        .events
+        .iter()
+        .filter(|e| {
+            e.path.0 == [0]
+                && matches!(e.kind, EventKind::State { state: NodeState::Working, .. })
+        })
+        .cloned()
+        .collect();
+    let doer = copies[0].agent.clone();
+    let other = robots.iter().filter_map(|r| r.name.clone()).find(|n| *n != doer).unwrap();
+    let at = trace
+        .events
+        .iter()
+        .position(|e| {
+            e.path.0 == [0]
+                && e.agent == other
+                && matches!(e.kind, EventKind::State { state: NodeState::Done, .. })
+        })
+        .unwrap();
+    let mut fake = copies[0].clone();
+    fake.agent = other;
+    trace.events.insert(at, fake);
+    let verdict = verify::check(&tree, &trace);
+    assert!(!verdict.is_ok(), "a leaf done twice must be caught");
+}
