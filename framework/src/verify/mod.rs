@@ -16,8 +16,14 @@
 //! - `done` on an agent that was not working on the leaf means "a peer did it"; some execution
 //!   of that leaf must end at the same virtual time or earlier (peers that learn at the same
 //!   instant may be logged in either order).
+//! - A repeated `working` while an attempt is open changes nothing; `active` / `inactive`
+//!   with no attempt open is an ordinary state change.
 //! - Goal nodes' states are checked only for their path and label and reported, never used to
 //!   decide.
+//! - The team is the agents that appear in the trace, unless [`Options::team`] names it (an
+//!   agent that logged nothing is otherwise invisible).
+//! - Custom goal kinds impose no order; for completion they are read as AND. A HOLD leaf that
+//!   is not a child of a WHILE is an ordinary leaf.
 //!
 //! # The rules
 //! - **malformed**: every path is in the tree; a state event's `node` is the node's label (a
