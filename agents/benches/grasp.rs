@@ -6,7 +6,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use grove_agents::grasp::{self, standing_pose};
 use grove_agents::profile::CapabilityProfile;
 use grove_agents::shape::ObjectShape;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use std::f32::consts::FRAC_PI_2;
 
 fn shapes() -> [(&'static str, ObjectShape); 3] {
     [
@@ -44,6 +45,23 @@ fn bench_score(c: &mut Criterion) {
                 })
             });
         }
+        // The slow case: a knocked-over cylinder is not symmetric about the vertical, so every
+        // ray is cast, and parry3d casts rays on cylinders by GJK.
+        let (_, can) = shapes()[1];
+        let lying = Isometry3::from_parts(
+            Translation3::new(0.5, -0.15, 0.03),
+            UnitQuaternion::from_euler_angles(FRAC_PI_2, 0.0, 0.3),
+        );
+        group.bench_function(format!("{}/cylinder_lying", profile.name), |b| {
+            b.iter(|| {
+                grasp::score(
+                    black_box(&can),
+                    black_box(&lying),
+                    black_box(&base),
+                    black_box(&profile),
+                )
+            })
+        });
     }
     group.finish();
 }

@@ -248,3 +248,42 @@ fn an_invalid_shape_gets_an_empty_report() {
     );
     assert_eq!((report.score, report.candidates), (0.0, 0));
 }
+
+#[test]
+fn an_upright_cylinder_scores_as_one_tilted_by_a_hair() {
+    // An upright cylinder's rays are cast once per height and turned; a cylinder tilted by
+    // 2 mrad is not symmetric about the vertical, so every ray is cast. They must agree.
+    let cans = [
+        ObjectShape::Cylinder {
+            radius: 0.034,
+            height: 0.1,
+        },
+        ObjectShape::Cylinder {
+            radius: 0.044,
+            height: 0.05,
+        },
+        ObjectShape::Cylinder {
+            radius: 0.01,
+            height: 0.2,
+        },
+    ];
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 2e-3);
+    for can in cans {
+        for profile in [pr2(), baxter()] {
+            for (x, y) in [AHEAD, (0.3, 0.4), (0.8, -0.5)] {
+                let upright = standing_pose(&can, x, y, 0.0);
+                let tilted = Isometry3::from_parts(upright.translation, tilt);
+                let base = Isometry3::identity();
+                let a = grasp::score(&can, &upright, &base, &profile);
+                let b = grasp::score(&can, &tilted, &base, &profile);
+                assert_eq!(a.candidates, b.candidates);
+                assert!((a.score - b.score).abs() < 1.0, "{a:?}\n{b:?}");
+                assert_eq!(
+                    a.feasible, b.feasible,
+                    "{can:?} {} at {x},{y}",
+                    profile.name
+                );
+            }
+        }
+    }
+}

@@ -44,6 +44,7 @@ struct Object<'a> {
     ray_offset: f32,
 }
 
+#[derive(Clone, Copy)]
 struct Hit {
     point: Point3<f32>,
     normal: Vector3<f32>,
@@ -83,8 +84,12 @@ struct Tally {
 
 impl Tally {
     fn reject(&mut self, which: fn(&mut Rejections) -> &mut usize) {
-        self.report.candidates += 1;
-        *which(&mut self.report.rejected) += 1;
+        self.reject_many(1, which);
+    }
+
+    fn reject_many(&mut self, n: usize, which: fn(&mut Rejections) -> &mut usize) {
+        self.report.candidates += n;
+        *which(&mut self.report.rejected) += n;
     }
 
     fn accept(&mut self, grasp: Grasp) {
@@ -93,6 +98,61 @@ impl Tally {
         if grasp.score > self.report.score || self.report.best.is_none() {
             self.report.score = grasp.score;
             self.report.best = Some(grasp);
+        }
+    }
+}
+
+/// What the ray casts found for one contact line.
+#[derive(Clone, Copy)]
+struct Contact {
+    /// The contact on the `+c` side.
+    plus: Hit,
+    /// The contact on the `−c` side.
+    minus: Hit,
+    /// Their midpoint.
+    centre: Point3<f32>,
+    /// How far the midpoint lies behind the near surface along the approach.
+    depth: f32,
+}
+
+impl Contact {
+    /// This contact turned by `rotation` about the vertical through `pivot`.
+    fn turned(&self, rotation: &UnitQuaternion<f32>, pivot: &Point3<f32>) -> Self {
+        let point = |p: Point3<f32>| pivot + rotation * (p - pivot);
+        let hit = |h: Hit| Hit {
+            point: point(h.point),
+            normal: rotation * h.normal,
+        };
+        Self {
+            plus: hit(self.plus),
+            minus: hit(self.minus),
+            centre: point(self.centre),
+            depth: self.depth,
+        }
+    }
+}
+
+/// The contact lines of one sideways direction and height.
+#[derive(Clone, Copy)]
+enum SidewaysLines {
+    /// The approach ray through the object's vertical axis misses it.
+    Missed,
+    /// The line through the vertical axis and, if that is deeper than half a finger, the one at
+    /// half a finger's depth behind the near surface (`None` inside: the line misses).
+    Lines {
+        central: Option<Contact>,
+        shallow: Option<Option<Contact>>,
+    },
+}
+
+impl SidewaysLines {
+    fn turned(&self, rotation: &UnitQuaternion<f32>, pivot: &Point3<f32>) -> Self {
+        match self {
+            Self::Missed => Self::Missed,
+            Self::Lines { central, shallow } => Self::Lines {
+                central: central.map(|c| c.turned(rotation, pivot)),
+                shallow: shallow.map(|s| s.map(|c| c.turned(rotation, pivot))),
+            },
         }
     }
 }
@@ -146,7 +206,10 @@ pub(super) fn evaluate(
     let mut tally = Tally {
         report: GraspReport::empty(),
     };
-    let axes = horizontal_axes(&pose.rotation);
+    let (axes, symmetric) = shape_axes(shape, &pose.rotation);
+    let levels: [f32; LEVELS] = std::array::from_fn(|k| {
+        object.table + (object.top - object.table) * (k + 1) as f32 / (LEVELS + 1) as f32
+    });
 
     let sideways = directions(
         SIDEWAYS_DIRECTIONS,
@@ -155,33 +218,90 @@ pub(super) fn evaluate(
         &[0.0, FRAC_PI_2, PI, 3.0 * FRAC_PI_2],
     );
     if profile.gripper.allows(Approach::Sideways) {
+        let half_finger = profile.gripper.finger_depth / 2.0;
+        // A rotationally symmetric object looks the same from every direction: cast its rays
+        // once per height and turn the contacts.
+        let canonical: Option<[SidewaysLines; LEVELS]> = symmetric.then(|| {
+            levels.map(|z| sideways_lines(&object, half_finger, Vector3::x(), Vector3::y(), z))
+        });
+        let towards = object.centre - robot.shoulder;
+        let horizontal = Vector3::new(towards.x, towards.y, 0.0);
         for &theta in &sideways {
             let a = Vector3::new(theta.cos(), theta.sin(), 0.0);
             let c = Vector3::new(-theta.sin(), theta.cos(), 0.0);
-            for z in levels(&object) {
-                sideways_candidates(&object, &robot, a, c, z, &mut tally);
+            let Some(approach_term) = sideways_approach(a, &horizontal) else {
+                tally.reject_many(LEVELS, |r| &mut r.facing_away);
+                continue;
+            };
+            let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+            for (k, &z) in levels.iter().enumerate() {
+                let lines = match &canonical {
+                    Some(lines) => lines[k].turned(&turn, &object.centre),
+                    None => sideways_lines(&object, half_finger, a, c, z),
+                };
+                let SidewaysLines::Lines { central, shallow } = lines else {
+                    tally.reject(|r| &mut r.no_contact);
+                    continue;
+                };
+                for contact in std::iter::once(central).chain(shallow) {
+                    let side = Side {
+                        approach: Approach::Sideways,
+                        a,
+                        c,
+                        approach_term,
+                    };
+                    judge(&object, &robot, &side, contact, &mut tally);
+                }
             }
         }
     } else {
-        tally.report.candidates += sideways.len() * LEVELS;
-        tally.report.rejected.approach += sideways.len() * LEVELS;
+        tally.reject_many(sideways.len() * LEVELS, |r| &mut r.approach);
     }
 
     let top_down = directions(TOP_DOWN_CLOSINGS, PI, &axes, &[0.0, FRAC_PI_2]);
     if profile.gripper.allows(Approach::TopDown) {
         let a = -Vector3::z();
+        let canonical: Option<[Option<Contact>; LEVELS]> = symmetric.then(|| {
+            levels.map(|z| {
+                let p = Point3::new(centre.x, centre.y, z);
+                contact(&object, a, Vector3::x(), p)
+            })
+        });
         for &theta in &top_down {
             let c = Vector3::new(theta.cos(), theta.sin(), 0.0);
-            for z in levels(&object) {
-                let p = Point3::new(centre.x, centre.y, z);
-                candidate(&object, &robot, Approach::TopDown, a, c, p, &mut tally);
+            let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+            for (k, &z) in levels.iter().enumerate() {
+                let found = match &canonical {
+                    Some(contacts) => contacts[k].map(|found| found.turned(&turn, &centre)),
+                    None => contact(&object, a, c, Point3::new(centre.x, centre.y, z)),
+                };
+                let side = Side {
+                    approach: Approach::TopDown,
+                    a,
+                    c,
+                    approach_term: 1.0,
+                };
+                judge(&object, &robot, &side, found, &mut tally);
             }
         }
     } else {
-        tally.report.candidates += top_down.len() * LEVELS;
-        tally.report.rejected.approach += top_down.len() * LEVELS;
+        tally.reject_many(top_down.len() * LEVELS, |r| &mut r.approach);
     }
     tally.report
+}
+
+/// The approach term of a sideways direction `a`, given the horizontal direction from the
+/// shoulder to the object; `None` if `a` points away from the shoulder.
+fn sideways_approach(a: Vector3<f32>, horizontal: &Vector3<f32>) -> Option<f32> {
+    let norm = horizontal.norm();
+    if norm < 1e-6 {
+        return Some(1.0);
+    }
+    let cos = a.dot(horizontal) / norm;
+    if cos.is_nan() || cos <= 0.0 {
+        return None;
+    }
+    Some((cos / COMFORTABLE_APPROACH.cos()).min(1.0))
 }
 
 /// The bounding radius of the shape and the half-height of its world AABB (exact for the
@@ -209,17 +329,31 @@ fn extents(shape: &ObjectShape, rotation: &UnitQuaternion<f32>) -> (f32, f32) {
     }
 }
 
-/// The azimuths of the shape's local axes projected on the horizontal plane (those not nearly
-/// vertical).
-fn horizontal_axes(rotation: &UnitQuaternion<f32>) -> Vec<f32> {
+/// The azimuths of the shape's own axes that matter for grasping (a box's three, a
+/// cylinder's axis), projected on the horizontal plane, leaving out those nearly vertical; and
+/// whether the shape is rotationally symmetric about the vertical (a ball, an upright
+/// cylinder).
+fn shape_axes(shape: &ObjectShape, rotation: &UnitQuaternion<f32>) -> (Vec<f32>, bool) {
     let m: Matrix3<f32> = *Rotation3::from(*rotation).matrix();
-    (0..3)
-        .filter_map(|i| {
+    let columns: &[usize] = match shape {
+        ObjectShape::Box { .. } => &[0, 1, 2],
+        ObjectShape::Cylinder { .. } => &[1],
+        ObjectShape::Ball { .. } => &[],
+    };
+    let axes: Vec<f32> = columns
+        .iter()
+        .filter_map(|&i| {
             let axis = m.column(i);
             let (x, y) = (axis[0], axis[1]);
             (x * x + y * y > 0.01).then(|| y.atan2(x))
         })
-        .collect()
+        .collect();
+    let symmetric = match shape {
+        ObjectShape::Ball { .. } => true,
+        ObjectShape::Cylinder { .. } => m[(2, 1)].abs() > 1.0 - 1e-6,
+        ObjectShape::Box { .. } => false,
+    };
+    (axes, symmetric)
 }
 
 /// `grid` evenly spaced angles over `[0, period)`, plus each of `axes` turned by each of
@@ -241,51 +375,74 @@ fn directions(grid: usize, period: f32, axes: &[f32], turns: &[f32]) -> Vec<f32>
     out
 }
 
-fn levels(object: &Object<'_>) -> impl Iterator<Item = f32> {
-    let (table, height) = (object.table, object.top - object.table);
-    (1..=LEVELS).map(move |k| table + height * k as f32 / (LEVELS + 1) as f32)
-}
-
-/// The sideways candidates for one direction and height: the contact line through the
-/// object's vertical axis and, if that is deeper than half a finger, one at half a finger's
-/// depth behind the near surface.
-fn sideways_candidates(
+/// The sideways contact lines for approach `a` at height `z`: through the object's vertical
+/// axis and, if that is deeper than half a finger, at half a finger's depth behind the near
+/// surface.
+fn sideways_lines(
     object: &Object<'_>,
-    robot: &Robot<'_>,
+    half_finger: f32,
     a: Vector3<f32>,
     c: Vector3<f32>,
     z: f32,
-    tally: &mut Tally,
-) {
+) -> SidewaysLines {
     let central = Point3::new(object.centre.x, object.centre.y, z);
     let Some(depth) = object.depth_along(central, a) else {
-        tally.reject(|r| &mut r.no_contact);
-        return;
+        return SidewaysLines::Missed;
     };
-    candidate(object, robot, Approach::Sideways, a, c, central, tally);
-    let half_finger = robot.profile.gripper.finger_depth / 2.0;
-    if depth - half_finger > SHALLOW_MIN_STEP {
-        let shallow = central - a * (depth - half_finger);
-        candidate(object, robot, Approach::Sideways, a, c, shallow, tally);
+    let shallow = (depth - half_finger > SHALLOW_MIN_STEP)
+        .then(|| contact(object, a, c, central - a * (depth - half_finger)));
+    SidewaysLines::Lines {
+        central: contact(object, a, c, central),
+        shallow,
     }
 }
 
-/// Evaluates one candidate: contact line along `c` through `p`, approach `a`.
-fn candidate(
+/// Casts the rays of one contact line along `c` through `p`, approach `a`; `None` if the line
+/// misses the object.
+fn contact(
     object: &Object<'_>,
-    robot: &Robot<'_>,
-    approach: Approach,
     a: Vector3<f32>,
     c: Vector3<f32>,
     p: Point3<f32>,
+) -> Option<Contact> {
+    let plus = object.cast(p + c * object.ray_offset, -c)?;
+    let minus = object.cast(p - c * object.ray_offset, c)?;
+    let centre = Point3::from((plus.point.coords + minus.point.coords) / 2.0);
+    let depth = object.depth_along(centre, a).unwrap_or(0.0);
+    Some(Contact {
+        plus,
+        minus,
+        centre,
+        depth,
+    })
+}
+
+/// The approach side of a candidate.
+struct Side {
+    approach: Approach,
+    a: Vector3<f32>,
+    c: Vector3<f32>,
+    approach_term: f32,
+}
+
+/// Filters and scores one candidate.
+fn judge(
+    object: &Object<'_>,
+    robot: &Robot<'_>,
+    side: &Side,
+    found: Option<Contact>,
     tally: &mut Tally,
 ) {
     let gripper = &robot.profile.gripper;
     let reach = &robot.profile.reach;
-    let (Some(plus), Some(minus)) = (
-        object.cast(p + c * object.ray_offset, -c),
-        object.cast(p - c * object.ray_offset, c),
-    ) else {
+    let (approach, a, c) = (side.approach, side.a, side.c);
+    let Some(Contact {
+        plus,
+        minus,
+        centre,
+        depth: d,
+    }) = found
+    else {
         return tally.reject(|r| &mut r.no_contact);
     };
     let width = (plus.point - minus.point).dot(&c);
@@ -300,8 +457,6 @@ fn candidate(
     if cos_worst.is_nan() || cos_worst <= cos_cone {
         return tally.reject(|r| &mut r.slips);
     }
-    let centre = Point3::from((plus.point.coords + minus.point.coords) / 2.0);
-    let d = object.depth_along(centre, a).unwrap_or(0.0);
     let lift = centre.z - object.table;
     let t = match approach {
         Approach::Sideways => d,
@@ -319,23 +474,6 @@ fn candidate(
     if !(distance >= reach.min_distance && distance < reach.max_distance) {
         return tally.reject(|r| &mut r.out_of_reach);
     }
-    let approach_term = match approach {
-        Approach::Sideways => {
-            let towards = centre - robot.shoulder;
-            let horizontal = Vector3::new(towards.x, towards.y, 0.0);
-            let norm = horizontal.norm();
-            if norm < 1e-6 {
-                1.0
-            } else {
-                let cos = a.dot(&horizontal) / norm;
-                if cos.is_nan() || cos <= 0.0 {
-                    return tally.reject(|r| &mut r.facing_away);
-                }
-                (cos / COMFORTABLE_APPROACH.cos()).min(1.0)
-            }
-        }
-        Approach::TopDown => 1.0,
-    };
     let cone = FRICTION_COEFFICIENT.atan();
     let alpha = cos_worst.clamp(-1.0, 1.0).acos();
     let term = |x: f32| x.clamp(TERM_FLOOR, 1.0);
@@ -345,7 +483,7 @@ fn candidate(
         friction: term(1.0 - (alpha / cone).powi(2)),
         depth: term((gripper.finger_depth - t) / (FINGERTIP_FRACTION * gripper.finger_depth)),
         centring: term(1.0 - CENTRING_WEIGHT * offset.min(1.0)),
-        approach: term(approach_term),
+        approach: term(side.approach_term),
         reach: term((reach.max_distance - distance) / (REACH_FRACTION * reach.max_distance)),
     };
     let rotation = Rotation3::from_basis_unchecked(&[a, c, a.cross(&c)]);
@@ -414,9 +552,21 @@ mod tests {
     }
 
     #[test]
-    fn a_vertical_axis_has_no_horizontal_direction() {
-        assert_eq!(horizontal_axes(&UnitQuaternion::identity()).len(), 2);
+    fn only_axes_that_matter_give_directions() {
+        let upright = UnitQuaternion::identity();
         let tilted = UnitQuaternion::from_euler_angles(0.0, 0.5, 0.0);
-        assert_eq!(horizontal_axes(&tilted).len(), 3);
+        let cube = ObjectShape::Box { size: [0.1; 3] };
+        assert_eq!(shape_axes(&cube, &upright), (vec![0.0, FRAC_PI_2], false));
+        assert_eq!(shape_axes(&cube, &tilted).0.len(), 3);
+        let can = ObjectShape::Cylinder {
+            radius: 0.03,
+            height: 0.1,
+        };
+        let standing = can.upright();
+        assert_eq!(shape_axes(&can, &standing), (vec![], true));
+        assert_eq!(shape_axes(&can, &(tilted * standing)).0.len(), 1);
+        assert!(!shape_axes(&can, &(tilted * standing)).1);
+        let ball = ObjectShape::Ball { radius: 0.03 };
+        assert_eq!(shape_axes(&ball, &tilted), (vec![], true));
     }
 }

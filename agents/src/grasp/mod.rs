@@ -49,13 +49,14 @@
 //! Two parry3d ray casts along `±c` find the contacts `x1`, `x2` with their normals, a third
 //! along `a` through `m` finds the near surface and so the depth. A candidate is rejected, by
 //! the first filter it fails ([`Rejections`]), if: the gripper may not approach this way
-//! (filter 2 of 7.1.2); the line misses the object; `w ≥ max_opening`; a contact normal lies
+//! (filter 2 of 7.1.2); a sideways approach points away from the shoulder (the arm would reach
+//! around the object); the line misses the object; `w ≥ max_opening`; a contact normal lies
 //! outside the friction cone (μ = 0.5, 26.6°) so the object would slip; the palm would hit the
 //! object before the contacts reach the fingers (`t ≥ finger_depth`); a sideways finger would
-//! hit the table; the palm is outside the arm's reach shell (filter 1 of 7.1.2); or a sideways
-//! approach points away from the shoulder (the arm would reach around the object). For a
+//! hit the table; or the palm is outside the arm's reach shell (filter 1 of 7.1.2). For a
 //! top-down grasp the palm stays high enough that the fingertips clear the table, which can
-//! push the contact out towards the fingertips.
+//! push the contact out towards the fingertips. A ball or an upright cylinder looks the same
+//! from every direction, so its rays are cast once per height and the contacts turned.
 //!
 //! A grasp that passes scores `100 × width × friction × depth × centring × approach × reach`,
 //! each term in `(0, 1]` ([`ScoreTerms`]), each 1 in comfortable conditions and falling to 0 at
@@ -68,7 +69,8 @@
 //! * centring: `1 − 0.95 · |m − centre| / R`, `R` the object's bounding radius (a grasp far from
 //!   the centre of mass lets the object swing);
 //! * approach: sideways, `cos β / cos 30°` for β between `a` and the horizontal direction from
-//!   the shoulder, full within 30°; top-down, 1 (the wrist turns freely about the vertical);
+//!   the shoulder to the object's centre, full within 30°; top-down, 1 (the wrist turns freely
+//!   about the vertical);
 //! * reach: full unless the palm is in the outer 15 % of the reach shell.
 //!
 //! The report's score is the best candidate's, 0 if none passes. So a ball wider than the
@@ -228,6 +230,9 @@ pub struct Rejections {
     /// The gripper may not approach this way (orientation filter of section 7.1.2). Counted
     /// once per direction and height; no geometry is computed for them.
     pub approach: usize,
+    /// A sideways approach points away from the arm's shoulder (the arm would have to reach
+    /// around the object). Counted once per direction and height, before any geometry.
+    pub facing_away: usize,
     /// The contact line misses the object.
     pub no_contact: usize,
     /// The object is at least as wide as the gripper's opening there.
@@ -240,20 +245,18 @@ pub struct Rejections {
     pub table: usize,
     /// The palm is outside the arm's reach (reachability filter of section 7.1.2).
     pub out_of_reach: usize,
-    /// A sideways approach points away from the arm's shoulder.
-    pub facing_away: usize,
 }
 
 impl Rejections {
     /// All rejected candidates.
     pub fn total(&self) -> usize {
         self.approach
+            + self.facing_away
             + self.no_contact
             + self.too_wide
             + self.slips
             + self.too_deep
             + self.table
             + self.out_of_reach
-            + self.facing_away
     }
 }
