@@ -1,12 +1,47 @@
-//! `grove parse` (being built).
+//! `grove parse "<sentence>"`: one English instruction to its task tree, printed on one line
+//! (CONTRACTS.md), or with `--yaml` as a task file.
+//!
+//! Refusals exit non-zero with one line on standard error naming the word and its place:
+//! ``grove: cannot understand the instruction: word 4 `and` (column 15): …``.
 
+use super::tasks::open_library;
+use grove_dialogue::{parse_instruction, NoTasks};
+use grove_framework::task::TaskFile;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `grove parse`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The instruction, e.g. "place the pink bar on the green leg while holding the yellow
+    /// bar" (several arguments are joined with spaces).
+    #[arg(required = true, num_args = 1.., value_name = "SENTENCE")]
+    sentence: Vec<String>,
+    /// Print the task file (YAML) instead of the tree on one line.
+    #[arg(long)]
+    yaml: bool,
+    /// A task library folder whose task names stand for their trees ("sandwich and tea").
+    /// Without it, no stored task is consulted.
+    #[arg(long, value_name = "DIR")]
+    library: Option<PathBuf>,
+}
 
 /// Runs `grove parse`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("grove parse is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let text = args.sentence.join(" ");
+    let parsed = match &args.library {
+        Some(dir) => {
+            let (library, _) = open_library(dir)?;
+            parse_instruction(&text, &library)
+        }
+        None => parse_instruction(&text, &NoTasks),
+    };
+    let instruction =
+        parsed.map_err(|e| anyhow::anyhow!("cannot understand the instruction: {e}"))?;
+    if args.yaml {
+        print!("{}", TaskFile::new(None, &instruction.tree).to_yaml());
+    } else {
+        println!("{}", instruction.tree);
+    }
+    Ok(ExitCode::SUCCESS)
 }

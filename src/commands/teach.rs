@@ -1,12 +1,105 @@
-//! `grove teach` (being built).
+//! `grove teach [--library DIR] [--script FILE]`: the teaching dialogue of tables 4.1 and 4.2.
+//!
+//! Interactive on a terminal (the human types, the robot answers `R: …`), or from a script of
+//! the human's lines (`--script FILE`, or lines piped on standard input), printed as a
+//! transcript (`H: …` / `R: …`). In a script, empty lines and lines starting with `#` are
+//! skipped. Stored tasks go to the library folder: `--library DIR`, else `$GROVE_LIBRARY`,
+//! else `./grove-tasks`.
 
+use super::tasks::open_library;
+use anyhow::Context;
+use grove_dialogue::{default_dir, Conversation, DialogueHandle, PrintingRunner, TaskRunner};
+use std::io::{BufRead, BufReader, IsTerminal, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `grove teach`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The task library folder [default: $GROVE_LIBRARY, else ./grove-tasks].
+    #[arg(long, value_name = "DIR")]
+    library: Option<PathBuf>,
+    /// Read the human's lines from FILE, one per line, instead of the terminal.
+    #[arg(long, value_name = "FILE")]
+    script: Option<PathBuf>,
+}
+
+/// The runner that carries out what is taught: each basic step at once, a high-level task after
+/// it is stored.
+///
+/// PLUG-IN POINT for the runtime team: return the simulator's runner here (any type that
+/// implements `grove_dialogue::TaskRunner`). Until then, [`PrintingRunner`] prints
+/// `(running TREE)`.
+fn task_runner() -> impl TaskRunner {
+    PrintingRunner
+}
 
 /// Runs `grove teach`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("grove teach is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let dir = args.library.unwrap_or_else(default_dir);
+    let (library, _) = open_library(&dir)?;
+    let (lines, interactive): (Box<dyn BufRead>, bool) = match &args.script {
+        Some(file) => {
+            let f = std::fs::File::open(file)
+                .with_context(|| format!("cannot read the script {}", file.display()))?;
+            (Box::new(BufReader::new(f)), false)
+        }
+        None => {
+            let stdin = std::io::stdin();
+            let interactive = stdin.is_terminal();
+            (Box::new(stdin.lock()), interactive)
+        }
+    };
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .context("cannot start the async runtime")?;
+    runtime.block_on(converse(library, lines, interactive))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+async fn converse(
+    library: grove_dialogue::Library,
+    lines: Box<dyn BufRead>,
+    interactive: bool,
+) -> anyhow::Result<()> {
+    let conversation =
+        Conversation::new(library, task_runner()).with_voice(|line: &str| println!("R: {line}"));
+    let dialogue = DialogueHandle::spawn(conversation).await?;
+    let prompt = || {
+        if interactive {
+            print!("H: ");
+            let _ = std::io::stdout().flush();
+        }
+    };
+    if interactive {
+        println!(
+            "R: Hello. Say \"make recipe\" to teach me a task, or tell me what to do. \
+             (Ctrl-D ends.)"
+        );
+    }
+    prompt();
+    for line in lines.lines() {
+        let line = line.context("cannot read the human's lines")?;
+        let trimmed = line.trim();
+        if !interactive {
+            if trimmed.is_empty() || trimmed.starts_with('#') {
+                continue;
+            }
+            println!("H: {trimmed}");
+        }
+        dialogue.hear(trimmed).await?;
+        prompt();
+    }
+    if interactive {
+        println!();
+    }
+    if let Some(name) = dialogue.recipe().await? {
+        eprintln!(
+            "grove: warning: the recipe for {} was not stored (say \"store recipe\")",
+            name.replace('_', " ")
+        );
+    }
+    dialogue.stop().await?;
+    Ok(())
 }
