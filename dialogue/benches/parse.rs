@@ -39,7 +39,10 @@ fn bench(c: &mut Criterion) {
     });
     let mut known = BTreeMap::new();
     for (name, tree) in [
-        ("sandwich", "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))"),
+        (
+            "sandwich",
+            "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))",
+        ),
         ("tea", "(THEN (PLACE cup) (AND (PLACE sugar) (PLACE tea)))"),
     ] {
         if let Ok(tree) = task::parse(tree) {

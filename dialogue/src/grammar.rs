@@ -76,10 +76,24 @@ pub fn parse_instruction(
     if start >= end {
         return Err(InstructionError::Empty);
     }
+    let toks = &tokens[..end];
+    let prepositions = (0..toks.len())
+        .map(|i| {
+            let mut words = [""; 4];
+            let mut n = 0;
+            while n < 4 && toks.get(i + n).is_some_and(|t| t.kind == Kind::Word) {
+                words[n] = toks[i + n].word.as_str();
+                n += 1;
+            }
+            lexicon::preposition_at(&words[..n]).map_or(0, |len| len as u8)
+        })
+        .collect();
     let mut parser = Parser {
-        toks: &tokens[..end],
+        toks,
+        prepositions,
         pos: start,
         known,
+        no_tasks: known.is_empty(),
         clauses: Vec::new(),
         units: Vec::new(),
         ops: Vec::new(),
@@ -96,14 +110,17 @@ pub fn parse_instruction(
 
 /// The range of tokens left after a leading `please` / `can you` and a trailing `please`.
 fn strip_politeness(toks: &[Token]) -> (usize, usize) {
-    let word = |i: usize| toks.get(i).filter(|t| t.kind == Kind::Word).map(|t| t.word.as_str());
+    let word = |i: usize| {
+        toks.get(i)
+            .filter(|t| t.kind == Kind::Word)
+            .map(|t| t.word.as_str())
+    };
     let mut start = 0;
     let mut end = toks.len();
     if matches!(word(0), Some("can" | "could" | "would" | "will")) && word(1) == Some("you") {
         start = 2;
     }
-    while word(start) == Some("please") || toks.get(start).is_some_and(|t| t.kind == Kind::Comma)
-    {
+    while word(start) == Some("please") || toks.get(start).is_some_and(|t| t.kind == Kind::Comma) {
         start += 1;
     }
     while end > start
@@ -145,8 +162,12 @@ struct Op {
 
 struct Parser<'a> {
     toks: &'a [Token],
+    /// For each token, the number of words of the preposition that starts there (0: none).
+    prepositions: Vec<u8>,
     pos: usize,
     known: &'a dyn KnownTasks,
+    /// Whether `known` is empty.
+    no_tasks: bool,
     clauses: Vec<Clause>,
     units: Vec<Unit>,
     ops: Vec<Op>,
@@ -171,27 +192,21 @@ impl Parser<'_> {
         }
     }
 
-    fn words_from(&self, i: usize) -> Vec<&str> {
-        (i..self.toks.len())
-            .map_while(|j| self.word(j))
-            .take(4)
-            .collect()
-    }
-
+    /// The number of words of the preposition that starts at token `i`, if one does.
     fn preposition_at(&self, i: usize) -> Option<usize> {
-        lexicon::preposition_at(&self.words_from(i))
+        match self.prepositions.get(i) {
+            Some(&n) if n > 0 => Some(usize::from(n)),
+            _ => None,
+        }
     }
 
     fn place_of(&self, i: usize) -> Place {
         let i = i.min(self.toks.len().saturating_sub(1));
-        self.toks
-            .get(i)
-            .map(|t| t.place.clone())
-            .unwrap_or(Place {
-                word: 1,
-                column: 1,
-                text: String::new(),
-            })
+        self.toks.get(i).map(|t| t.place.clone()).unwrap_or(Place {
+            word: 1,
+            column: 1,
+            text: String::new(),
+        })
     }
 
     fn err(&self, i: usize, problem: Problem) -> InstructionError {
@@ -270,6 +285,9 @@ impl Parser<'_> {
     /// first, unless the words could be one more object of the step before), with the number
     /// of tokens it takes.
     fn task_at(&self, i: usize) -> Option<(String, usize)> {
+        if self.no_tasks {
+            return None;
+        }
         let mut from = i;
         if self.current.is_none() && self.word(from) == Some("the") {
             from += 1;

@@ -10,6 +10,10 @@ pub trait KnownTasks {
     fn task(&self, name: &str) -> Option<&Tree>;
     /// Every known name, sorted, for messages.
     fn names(&self) -> Vec<String>;
+    /// Whether no task is known (lets the parser skip looking names up).
+    fn is_empty(&self) -> bool {
+        self.names().is_empty()
+    }
 }
 
 /// No tasks at all: for parsing an instruction on its own.
@@ -23,6 +27,9 @@ impl KnownTasks for NoTasks {
     fn names(&self) -> Vec<String> {
         Vec::new()
     }
+    fn is_empty(&self) -> bool {
+        true
+    }
 }
 
 impl KnownTasks for BTreeMap<String, Tree> {
@@ -31,6 +38,9 @@ impl KnownTasks for BTreeMap<String, Tree> {
     }
     fn names(&self) -> Vec<String> {
         self.keys().cloned().collect()
+    }
+    fn is_empty(&self) -> bool {
+        BTreeMap::is_empty(self)
     }
 }
 
@@ -42,5 +52,8 @@ impl KnownTasks for HashMap<String, Tree> {
         let mut names: Vec<String> = self.keys().cloned().collect();
         names.sort();
         names
+    }
+    fn is_empty(&self) -> bool {
+        HashMap::is_empty(self)
     }
 }

@@ -6,28 +6,71 @@
 //! to tell a new clause from another object after a conjunction (`… then stack cups`), and to
 //! turn `-ing` forms back into verbs (`placing` → `place`).
 
+use std::sync::OnceLock;
+
+/// A fixed set of words, looked up by binary search (sorted on first use).
+struct WordSet {
+    words: &'static [&'static str],
+    sorted: OnceLock<Vec<&'static str>>,
+}
+
+impl WordSet {
+    const fn new(words: &'static [&'static str]) -> WordSet {
+        WordSet {
+            words,
+            sorted: OnceLock::new(),
+        }
+    }
+
+    fn contains(&self, word: &str) -> bool {
+        self.sorted
+            .get_or_init(|| {
+                let mut v = self.words.to_vec();
+                v.sort_unstable();
+                v.dedup();
+                v
+            })
+            .binary_search(&word)
+            .is_ok()
+    }
+}
+
+/// The first words of the prepositions, for a quick "not a preposition".
+fn preposition_first_words() -> &'static [&'static str] {
+    static FIRST: OnceLock<Vec<&'static str>> = OnceLock::new();
+    FIRST.get_or_init(|| {
+        let mut v: Vec<&'static str> = PREPOSITIONS
+            .iter()
+            .filter_map(|p| p.first().copied())
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    })
+}
+
 /// Words that open a noun phrase and are dropped from the object's name.
-const DETERMINERS: &[&str] = &[
+static DETERMINERS: WordSet = WordSet::new(&[
     "the", "a", "an", "this", "that", "these", "those", "my", "your", "his", "her", "its", "our",
     "their",
-];
+]);
 
 /// Quantitative and distributive words, which section 4.3.2.2 does not handle.
-const QUANTIFIERS: &[&str] = &[
+static QUANTIFIERS: WordSet = WordSet::new(&[
     "some", "all", "each", "every", "any", "few", "many", "several", "most", "no", "none",
-];
+]);
 
 /// Words that only mark a list (`either … or`, `both … and`) and are dropped.
-const CORRELATIVES: &[&str] = &["either", "both"];
+static CORRELATIVES: WordSet = WordSet::new(&["either", "both"]);
 
 /// Words glued to the adjective after them (`most fragile` → one adjective `most_fragile`).
-const INTENSIFIERS: &[&str] = &["very", "more", "less", "least", "most"];
+static INTENSIFIERS: WordSet = WordSet::new(&["very", "more", "less", "least", "most"]);
 
 /// Pronouns that would need the previous sentence to resolve.
-const PRONOUNS: &[&str] = &["it", "them", "him", "they", "one", "ones"];
+static PRONOUNS: WordSet = WordSet::new(&["it", "them", "him", "they", "one", "ones"]);
 
 /// Words that stand for the robot as a target or an object.
-const ROBOT_WORDS: &[&str] = &["you", "me", "us"];
+static ROBOT_WORDS: WordSet = WordSet::new(&["you", "me", "us"]);
 
 /// Location prepositions: every one in section 4.3.2.3 and a few more multi-word ones, each as
 /// its words. Longest first, so that matching tries `in front of` before `in`.
@@ -100,20 +143,19 @@ const PREPOSITIONS: &[&[&str]] = &[
 ];
 
 /// Words that may end a verb phrase as a particle (`pick the cup up`, `put the cup away`).
-const SEPARABLE_PARTICLES: &[&str] = &["up", "down", "out", "off", "away", "back"];
+static SEPARABLE_PARTICLES: WordSet = WordSet::new(&["up", "down", "out", "off", "away", "back"]);
 
 /// Common colour and size words: a sentence that starts with one has no verb (`red cup`).
-const COMMON_ADJECTIVES: &[&str] = &[
-    "red", "green", "blue", "yellow", "pink", "purple", "orange", "black", "white", "gray",
-    "grey", "magenta", "cyan", "violet", "big", "bigger", "biggest", "small", "smaller",
-    "smallest", "large", "larger", "largest", "tiny", "tall", "taller", "tallest", "little",
-    "huge", "left", "right", "top", "bottom", "first", "second", "third", "last", "other",
-    "next", "new", "old",
-];
+static COMMON_ADJECTIVES: WordSet = WordSet::new(&[
+    "red", "green", "blue", "yellow", "pink", "purple", "orange", "black", "white", "gray", "grey",
+    "magenta", "cyan", "violet", "big", "bigger", "biggest", "small", "smaller", "smallest",
+    "large", "larger", "largest", "tiny", "tall", "taller", "tallest", "little", "huge", "left",
+    "right", "top", "bottom", "first", "second", "third", "last", "other", "next", "new", "old",
+]);
 
 /// Common imperative verbs of manipulation and movement (base forms). Not a limit on what the
 /// parser takes: see the module documentation.
-const COMMON_VERBS: &[&str] = &[
+static COMMON_VERBS: WordSet = WordSet::new(&[
     "add", "align", "arrange", "assemble", "attach", "bake", "bend", "bring", "build", "carry",
     "catch", "chase", "check", "chop", "clean", "clear", "close", "collect", "combine", "connect",
     "cook", "cover", "cut", "deliver", "detach", "dip", "drag", "drop", "dry", "empty", "fetch",
@@ -127,7 +169,7 @@ const COMMON_VERBS: &[&str] = &[
     "stir", "store", "take", "tap", "throw", "tie", "tighten", "tilt", "toss", "touch", "turn",
     "twist", "unload", "unlock", "unpack", "unscrew", "use", "wait", "walk", "wash", "wipe",
     "wrap", "bring", "sing", "string", "swing", "ring", "wring", "sling",
-];
+]);
 
 /// A conjunction of the grammar.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -155,51 +197,55 @@ pub(crate) fn conjunction(word: &str) -> Option<Conj> {
 
 /// Whether `word` is a determiner (dropped from the object's name).
 pub(crate) fn is_determiner(word: &str) -> bool {
-    DETERMINERS.contains(&word)
+    DETERMINERS.contains(word)
 }
 
 /// Whether `word` is a quantity word the grammar refuses.
 pub(crate) fn is_quantifier(word: &str) -> bool {
-    QUANTIFIERS.contains(&word)
+    QUANTIFIERS.contains(word)
 }
 
 /// Whether `word` only marks a list (`either`, `both`).
 pub(crate) fn is_correlative(word: &str) -> bool {
-    CORRELATIVES.contains(&word)
+    CORRELATIVES.contains(word)
 }
 
 /// Whether `word` glues to the adjective after it.
 pub(crate) fn is_intensifier(word: &str) -> bool {
-    INTENSIFIERS.contains(&word)
+    INTENSIFIERS.contains(word)
 }
 
 /// Whether `word` is a pronoun the grammar cannot resolve.
 pub(crate) fn is_pronoun(word: &str) -> bool {
-    PRONOUNS.contains(&word)
+    PRONOUNS.contains(word)
 }
 
 /// Whether `word` stands for the robot (`you`, `me`).
 pub(crate) fn is_robot_word(word: &str) -> bool {
-    ROBOT_WORDS.contains(&word)
+    ROBOT_WORDS.contains(word)
 }
 
 /// Whether `word` may end a verb phrase as a particle.
 pub(crate) fn is_separable_particle(word: &str) -> bool {
-    SEPARABLE_PARTICLES.contains(&word)
+    SEPARABLE_PARTICLES.contains(word)
 }
 
 /// Whether `word` is a common colour or size word.
 pub(crate) fn is_common_adjective(word: &str) -> bool {
-    COMMON_ADJECTIVES.contains(&word)
+    COMMON_ADJECTIVES.contains(word)
 }
 
 /// Whether `word` is a common verb in its base form.
 pub(crate) fn is_common_verb(word: &str) -> bool {
-    COMMON_VERBS.contains(&word)
+    COMMON_VERBS.contains(word)
 }
 
 /// The longest location preposition that starts `words`, as the number of words it takes.
 pub(crate) fn preposition_at(words: &[&str]) -> Option<usize> {
+    let first = words.first()?;
+    if preposition_first_words().binary_search(first).is_err() {
+        return None;
+    }
     PREPOSITIONS
         .iter()
         .find(|prep| words.len() >= prep.len() && words[..prep.len()] == prep[..])

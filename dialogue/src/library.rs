@@ -171,8 +171,7 @@ impl Library {
         let mut paths: Vec<PathBuf> = Vec::new();
         for entry in std::fs::read_dir(&dir).map_err(read)? {
             let path = entry.map_err(read)?.path();
-            let Some(file_name) = path.file_name().map(|n| n.to_string_lossy().into_owned())
-            else {
+            let Some(file_name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
                 continue;
             };
             let is_task = [".yaml", ".yml", ".json"]
@@ -292,6 +291,9 @@ impl KnownTasks for Library {
     fn names(&self) -> Vec<String> {
         self.tasks.keys().cloned().collect()
     }
+    fn is_empty(&self) -> bool {
+        self.tasks.is_empty()
+    }
 }
 
 #[cfg(test)]
@@ -303,7 +305,16 @@ mod tests {
         assert_eq!(check_name("Tea time").unwrap(), "tea_time");
         assert_eq!(check_name(" tea-time ").unwrap(), "tea_time");
         assert_eq!(check_name("EKET").unwrap(), "eket");
-        for bad in ["", "  ", "../x", "a/b", "a\\b", "tea.time", "tea and cake", "x;y"] {
+        for bad in [
+            "",
+            "  ",
+            "../x",
+            "a/b",
+            "a\\b",
+            "tea.time",
+            "tea and cake",
+            "x;y",
+        ] {
             assert!(check_name(bad).is_err(), "{bad:?}");
         }
         let e = check_name("a/b").unwrap_err().to_string();

@@ -23,7 +23,11 @@ fn check(sentence: &str, expected: &str) {
         Err(e) => panic!("{sentence:?} was refused: {e}"),
     };
     assert_eq!(tree.to_string(), expected, "{sentence:?}");
-    assert_eq!(task::parse(expected).as_ref(), Ok(&tree), "{expected} reads back");
+    assert_eq!(
+        task::parse(expected).as_ref(),
+        Ok(&tree),
+        "{expected} reads back"
+    );
 }
 
 // ---- Section 4.1, figure 4.2 and algorithms 2-4 ----
@@ -57,7 +61,10 @@ fn table_4_1_sandwich_steps() {
     // which also tells the two breads apart.
     check("Place the left bread.", "(PLACE left_bread)");
     // Dissertation: (OR (PLACE Meat) (PLACE lettuce)) — the same, in our letter case.
-    check("Place the meat or the lettuce.", "(OR (PLACE meat) (PLACE lettuce))");
+    check(
+        "Place the meat or the lettuce.",
+        "(OR (PLACE meat) (PLACE lettuce))",
+    );
     // Dissertation: (PLACE Bread); see the left bread.
     check("Place the right bread.", "(PLACE right_bread)");
 }
@@ -69,8 +76,10 @@ fn table_4_2_sandwich_and_tea() {
     let mut known = BTreeMap::new();
     known.insert(
         "sandwich".to_string(),
-        task::parse("(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))")
-            .unwrap(),
+        task::parse(
+            "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))",
+        )
+        .unwrap(),
     );
     known.insert(
         "tea".to_string(),
@@ -105,7 +114,10 @@ fn table_4_3_eket() {
         "Place the pink bar and the yellow bar on the green leg.",
         "(AND (PLACE pink_bar green_leg on) (PLACE yellow_bar green_leg on))",
     );
-    check("Place the blue leg onto the base.", "(PLACE blue_leg base onto)");
+    check(
+        "Place the blue leg onto the base.",
+        "(PLACE blue_leg base onto)",
+    );
     check(
         "Place the orange top or the purple top on the base.",
         "(OR (PLACE orange_top base on) (PLACE purple_top base on))",
@@ -172,7 +184,10 @@ fn figure_4_9() {
         "(MOVE purple_big_ball red_tiny_table from)",
     );
     // (chase big_man right_door to)
-    check("Chase the big man to the right door", "(CHASE big_man right_door to)");
+    check(
+        "Chase the big man to the right door",
+        "(CHASE big_man right_door to)",
+    );
 }
 
 // ---- Section 4.3.2.3: every preposition of the list ----
@@ -187,10 +202,7 @@ fn section_4_3_2_3_every_preposition() {
     for prep in list.split(", ") {
         let sentence = format!("move the red box {prep} the blue table");
         let relation = prep.replace(' ', "+");
-        check(
-            &sentence,
-            &format!("(MOVE red_box blue_table {relation})"),
-        );
+        check(&sentence, &format!("(MOVE red_box blue_table {relation})"));
     }
 }
 
@@ -200,8 +212,14 @@ fn section_4_3_2_3_every_preposition() {
 fn section_4_3_2_2_degrees_of_adjectives() {
     check("Lift the biggest box", "(LIFT biggest_box)");
     check("Fill the smaller cup", "(FILL smaller_cup)");
-    check("Stack the big box on the bigger box", "(STACK big_box bigger_box on)");
-    check("Take the most fragile red cup", "(TAKE red_most_fragile_cup)");
+    check(
+        "Stack the big box on the bigger box",
+        "(STACK big_box bigger_box on)",
+    );
+    check(
+        "Take the most fragile red cup",
+        "(TAKE red_most_fragile_cup)",
+    );
 }
 
 // ---- Table 8.1: WHILE in verbal instructions ----
@@ -245,9 +263,13 @@ fn table_8_1_while_placing_is_refused() {
     // A WHILE with no HOLD child breaks CONTRACTS.md ("WHILE: two children, a HOLD behaviour
     // and an action") and section 8.1's own rule (an agent holds the HOLD object while the
     // other child is done), so grove refuses it, naming `while`.
-    let e = parse("place the pink bar on the blue leg while placing the yellow bar on the green leg")
-        .unwrap_err();
-    assert!(matches!(e.problem(), Some(Problem::WhileWithoutHold(_))), "{e}");
+    let e =
+        parse("place the pink bar on the blue leg while placing the yellow bar on the green leg")
+            .unwrap_err();
+    assert!(
+        matches!(e.problem(), Some(Problem::WhileWithoutHold(_))),
+        "{e}"
+    );
     assert_eq!(e.place().map(|p| p.text.as_str()), Some("while"));
     assert_eq!(e.place().map(|p| p.word), Some(9));
 }

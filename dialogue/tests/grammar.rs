@@ -42,7 +42,10 @@ fn particles() {
     assert_eq!(tree("pick up the cup"), "(PICK+UP cup)");
     assert_eq!(tree("put down the red cup"), "(PUT+DOWN red_cup)");
     assert_eq!(tree("pick the cup up"), "(PICK+UP cup)");
-    assert_eq!(tree("put the cup back on the shelf"), "(PUT+BACK cup shelf on)");
+    assert_eq!(
+        tree("put the cup back on the shelf"),
+        "(PUT+BACK cup shelf on)"
+    );
     assert_eq!(tree("take the cup out of the box"), "(TAKE cup box out+of)");
     assert_eq!(tree("carry the box up the stairs"), "(CARRY box stairs up)");
     assert_eq!(
@@ -150,7 +153,10 @@ fn places() {
 fn known_task_names() {
     let mut known = BTreeMap::new();
     known.insert("tea".to_string(), task::parse("(PLACE tea)").unwrap());
-    known.insert("sandwich".to_string(), task::parse("(PLACE bread)").unwrap());
+    known.insert(
+        "sandwich".to_string(),
+        task::parse("(PLACE bread)").unwrap(),
+    );
     let i = parse_instruction("place the cup then sandwich", &known).unwrap();
     assert_eq!(i.tree.to_string(), "(THEN (PLACE cup) (PLACE bread))");
     assert_eq!(i.tasks_used, ["sandwich"]);
@@ -163,7 +169,10 @@ fn known_task_names() {
     assert_eq!(i.tree.to_string(), "(AND (PLACE bread) (PLACE tea))");
     assert_eq!(i.tasks_used, ["sandwich", "tea"]);
     let e = parse_instruction("sandwich and coffee", &known).unwrap_err();
-    assert!(matches!(e.problem(), Some(Problem::UnknownTask { .. })), "{e}");
+    assert!(
+        matches!(e.problem(), Some(Problem::UnknownTask { .. })),
+        "{e}"
+    );
     assert_eq!(e.place().map(|p| p.word), Some(3));
     assert!(e.to_string().contains("sandwich, tea"), "{e}");
 }
@@ -182,7 +191,10 @@ fn refusals_name_the_word() {
     assert_eq!(e.problem(), Some(&Problem::NoVerb("red".into())));
 
     let e = refusal("place the cup and");
-    assert_eq!(e.problem(), Some(&Problem::DanglingConjunction("and".into())));
+    assert_eq!(
+        e.problem(),
+        Some(&Problem::DanglingConjunction("and".into()))
+    );
     assert_eq!(e.place().map(|p| (p.word, p.column)), Some((4, 15)));
     assert_eq!(
         e.to_string(),
@@ -193,10 +205,16 @@ fn refusals_name_the_word() {
     assert_eq!(e.problem(), Some(&Problem::DoubleConjunction("or".into())));
 
     let e = refusal("and place the cup");
-    assert_eq!(e.problem(), Some(&Problem::LeadingConjunction("and".into())));
+    assert_eq!(
+        e.problem(),
+        Some(&Problem::LeadingConjunction("and".into()))
+    );
 
     let e = refusal("place the cup on");
-    assert_eq!(e.problem(), Some(&Problem::DanglingPreposition("on".into())));
+    assert_eq!(
+        e.problem(),
+        Some(&Problem::DanglingPreposition("on".into()))
+    );
     assert_eq!(e.place().map(|p| p.word), Some(4));
 
     let e = refusal("place the green leg in front of");
@@ -212,7 +230,10 @@ fn refusals_name_the_word() {
     assert_eq!(e.problem(), Some(&Problem::MissingNoun("the".into())));
 
     let e = refusal("place the cup the plate");
-    assert!(matches!(e.problem(), Some(Problem::Unexpected { .. })), "{e}");
+    assert!(
+        matches!(e.problem(), Some(Problem::Unexpected { .. })),
+        "{e}"
+    );
     assert_eq!(e.place().map(|p| p.word), Some(4));
 
     let e = refusal("place all the cups");
@@ -222,13 +243,19 @@ fn refusals_name_the_word() {
     assert_eq!(e.problem(), Some(&Problem::Pronoun("it".into())));
 
     let e = refusal("place the cup in the box on the table");
-    assert!(matches!(e.problem(), Some(Problem::TwoPlaces { .. })), "{e}");
+    assert!(
+        matches!(e.problem(), Some(Problem::TwoPlaces { .. })),
+        "{e}"
+    );
 
     let e = refusal("place the cup, the plate");
     assert_eq!(e.problem(), Some(&Problem::UnfinishedList));
 
     let e = refusal("sandwich and tea");
-    assert!(matches!(e.problem(), Some(Problem::UnknownTask { .. })), "{e}");
+    assert!(
+        matches!(e.problem(), Some(Problem::UnknownTask { .. })),
+        "{e}"
+    );
     assert!(e.to_string().contains("I know no tasks yet"), "{e}");
 
     let e = refusal("place the cup. place the tea");
@@ -242,5 +269,8 @@ fn refusals_name_the_word() {
     assert_eq!(e.problem(), Some(&Problem::MissingObject("holding".into())));
 
     let e = refusal("place the cup while the bar");
-    assert!(matches!(e.problem(), Some(Problem::Unexpected { .. })), "{e}");
+    assert!(
+        matches!(e.problem(), Some(Problem::Unexpected { .. })),
+        "{e}"
+    );
 }

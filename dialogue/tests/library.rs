@@ -51,7 +51,11 @@ fn a_corrupt_file_is_named_and_the_others_load() {
     let dir = TempDir::new("corrupt");
     std::fs::create_dir_all(&dir.0).unwrap();
     std::fs::write(dir.0.join("good.yaml"), "name: good\ntree: (PLACE cup)\n").unwrap();
-    std::fs::write(dir.0.join("broken.yaml"), "name: broken\ntree: (THEN (PLACE cup)\n").unwrap();
+    std::fs::write(
+        dir.0.join("broken.yaml"),
+        "name: broken\ntree: (THEN (PLACE cup)\n",
+    )
+    .unwrap();
     std::fs::write(dir.0.join("garbage.yml"), "{{{{ not yaml").unwrap();
     std::fs::write(dir.0.join("nameless.json"), "{\"tree\": \"(PLACE tea)\"}").unwrap();
     // An interrupted write's temporary file, and files that are not tasks, are skipped.

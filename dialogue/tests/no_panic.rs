@@ -8,19 +8,22 @@ use std::collections::BTreeMap;
 
 /// The grammar's own words, some open-class words, punctuation and odd characters.
 const VOCABULARY: &[&str] = &[
-    "place", "put", "pick", "up", "down", "hold", "holding", "placing", "give", "stack",
-    "the", "a", "an", "this", "my", "either", "both", "all", "some", "it", "you", "me",
-    "red", "big", "biggest", "smaller", "most", "very", "cup", "bar", "leg", "table", "box",
-    "and", "or", "then", "while", ",", ".", "!", "?", ";", "please", "can",
-    "on", "in", "front", "of", "next", "to", "out", "onto", "into", "under", "top", "as", "far",
-    "back", "away", "from", "sandwich", "tea", "time", "tea-time", "x_y", "'", "-", "_", "@",
-    "\"", "(", ")", "ÄÖ", "straße", "ǆ", "İ", "3", "+",
+    "place", "put", "pick", "up", "down", "hold", "holding", "placing", "give", "stack", "the",
+    "a", "an", "this", "my", "either", "both", "all", "some", "it", "you", "me", "red", "big",
+    "biggest", "smaller", "most", "very", "cup", "bar", "leg", "table", "box", "and", "or", "then",
+    "while", ",", ".", "!", "?", ";", "please", "can", "on", "in", "front", "of", "next", "to",
+    "out", "onto", "into", "under", "top", "as", "far", "back", "away", "from", "sandwich", "tea",
+    "time", "tea-time", "x_y", "'", "-", "_", "@", "\"", "(", ")", "ÄÖ", "straße", "ǆ", "İ", "3",
+    "+",
 ];
 
 fn known() -> BTreeMap<String, task::Tree> {
     let mut known = BTreeMap::new();
     for (name, tree) in [
-        ("sandwich", "(THEN (PLACE bread) (OR (PLACE meat) (PLACE lettuce)))"),
+        (
+            "sandwich",
+            "(THEN (PLACE bread) (OR (PLACE meat) (PLACE lettuce)))",
+        ),
         ("tea", "(THEN (PLACE cup) (AND (PLACE sugar) (PLACE tea)))"),
         ("tea_time", "(AND (PLACE x) (PLACE y))"),
     ] {
@@ -52,7 +55,13 @@ fn check(text: &str, known: &BTreeMap<String, task::Tree>) -> Result<(), TestCas
         Ok(instruction) => {
             let printed = instruction.tree.to_string();
             let back = task::parse(&printed);
-            prop_assert_eq!(back.as_ref(), Ok(&instruction.tree), "{} -> {}", text, printed);
+            prop_assert_eq!(
+                back.as_ref(),
+                Ok(&instruction.tree),
+                "{} -> {}",
+                text,
+                printed
+            );
         }
         Err(e) => {
             let line = e.to_string();

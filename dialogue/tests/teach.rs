@@ -32,13 +32,22 @@ async fn table_4_1_and_table_4_2() {
     );
     assert_eq!(
         say(&mut c, "Place the meat or the lettuce.").await,
-        ["Ok, place the meat or the lettuce.", "What's the next step?"]
+        [
+            "Ok, place the meat or the lettuce.",
+            "What's the next step?"
+        ]
     );
     // Not understood: asked again, nothing lost.
     let sorry = say(&mut c, "Place the right bread and").await;
     assert_eq!(sorry.len(), 1);
-    assert!(sorry[0].starts_with("Sorry, I did not understand: "), "{sorry:?}");
-    assert!(sorry[0].ends_with("Please repeat the instruction."), "{sorry:?}");
+    assert!(
+        sorry[0].starts_with("Sorry, I did not understand: "),
+        "{sorry:?}"
+    );
+    assert!(
+        sorry[0].ends_with("Please repeat the instruction."),
+        "{sorry:?}"
+    );
     assert_eq!(
         say(&mut c, "Place the right bread.").await,
         ["Ok, place the right bread.", "What's the next step?"]
@@ -60,7 +69,10 @@ async fn table_4_1_and_table_4_2() {
     let sandwich =
         "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))";
     assert_eq!(
-        c.library().get("sandwich").map(|t| t.to_string()).as_deref(),
+        c.library()
+            .get("sandwich")
+            .map(|t| t.to_string())
+            .as_deref(),
         Some(sandwich)
     );
 
@@ -131,7 +143,10 @@ async fn cues_out_of_turn_and_undo() {
     say(&mut c, "make recipe").await;
     let bad = say(&mut c, "a/b").await;
     assert!(bad[0].contains("path separator"), "{bad:?}");
-    assert!(bad[0].ends_with("What is the name of the recipe?"), "{bad:?}");
+    assert!(
+        bad[0].ends_with("What is the name of the recipe?"),
+        "{bad:?}"
+    );
     say(&mut c, "stack").await;
     assert_eq!(
         say(&mut c, "store recipe").await,
@@ -205,7 +220,10 @@ async fn the_actor_speaks_in_order_and_answers() {
     assert_eq!(dialogue.task_names().await.unwrap(), ["eket"]);
     assert_eq!(dialogue.recipe().await.unwrap(), None);
     assert_eq!(*heard.lock().unwrap(), answers);
-    assert_eq!(answers.last().map(String::as_str), Some("Ok, recipe for eket is complete and stored."));
+    assert_eq!(
+        answers.last().map(String::as_str),
+        Some("Ok, recipe for eket is complete and stored.")
+    );
     dialogue.stop().await.unwrap();
     let (library, _) = Library::open(&dir.0).unwrap();
     assert_eq!(
