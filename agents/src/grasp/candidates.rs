@@ -111,8 +111,9 @@ struct Contact {
     minus: Hit,
     /// Their midpoint.
     centre: Point3<f32>,
-    /// How far the midpoint lies behind the near surface along the approach.
-    depth: f32,
+    /// How far the midpoint lies behind the near surface along the approach; `None` until
+    /// cast (it is cast only for candidates that pass the width and friction filters).
+    depth: Option<f32>,
 }
 
 impl Contact {
@@ -222,7 +223,8 @@ pub(super) fn evaluate(
         // A rotationally symmetric object looks the same from every direction: cast its rays
         // once per height and turn the contacts.
         let canonical: Option<[SidewaysLines; LEVELS]> = symmetric.then(|| {
-            levels.map(|z| sideways_lines(&object, half_finger, Vector3::x(), Vector3::y(), z))
+            levels
+                .map(|z| sideways_lines(&object, half_finger, Vector3::x(), Vector3::y(), z, true))
         });
         let towards = object.centre - robot.shoulder;
         let horizontal = Vector3::new(towards.x, towards.y, 0.0);
@@ -237,7 +239,7 @@ pub(super) fn evaluate(
             for (k, &z) in levels.iter().enumerate() {
                 let lines = match &canonical {
                     Some(lines) => lines[k].turned(&turn, &object.centre),
-                    None => sideways_lines(&object, half_finger, a, c, z),
+                    None => sideways_lines(&object, half_finger, a, c, z, false),
                 };
                 let SidewaysLines::Lines { central, shallow } = lines else {
                     tally.reject(|r| &mut r.no_contact);
@@ -264,7 +266,7 @@ pub(super) fn evaluate(
         let canonical: Option<[Option<Contact>; LEVELS]> = symmetric.then(|| {
             levels.map(|z| {
                 let p = Point3::new(centre.x, centre.y, z);
-                contact(&object, a, Vector3::x(), p)
+                contact_with_depth(&object, a, Vector3::x(), p)
             })
         });
         for &theta in &top_down {
@@ -273,7 +275,7 @@ pub(super) fn evaluate(
             for (k, &z) in levels.iter().enumerate() {
                 let found = match &canonical {
                     Some(contacts) => contacts[k].map(|found| found.turned(&turn, &centre)),
-                    None => contact(&object, a, c, Point3::new(centre.x, centre.y, z)),
+                    None => contact(&object, c, Point3::new(centre.x, centre.y, z)),
                 };
                 let side = Side {
                     approach: Approach::TopDown,
@@ -377,43 +379,72 @@ fn directions(grid: usize, period: f32, axes: &[f32], turns: &[f32]) -> Vec<f32>
 
 /// The sideways contact lines for approach `a` at height `z`: through the object's vertical
 /// axis and, if that is deeper than half a finger, at half a finger's depth behind the near
-/// surface.
+/// surface. With `with_depth` their depths are cast now (for contacts cast once and turned).
 fn sideways_lines(
     object: &Object<'_>,
     half_finger: f32,
     a: Vector3<f32>,
     c: Vector3<f32>,
     z: f32,
+    with_depth: bool,
 ) -> SidewaysLines {
+    let cast = |p: Point3<f32>| {
+        if with_depth {
+            contact_with_depth(object, a, c, p)
+        } else {
+            contact(object, c, p)
+        }
+    };
     let central = Point3::new(object.centre.x, object.centre.y, z);
     let Some(depth) = object.depth_along(central, a) else {
         return SidewaysLines::Missed;
     };
-    let shallow = (depth - half_finger > SHALLOW_MIN_STEP)
-        .then(|| contact(object, a, c, central - a * (depth - half_finger)));
-    SidewaysLines::Lines {
-        central: contact(object, a, c, central),
-        shallow,
-    }
+    let shallow =
+        (depth - half_finger > SHALLOW_MIN_STEP).then(|| cast(central - a * (depth - half_finger)));
+    // The ray that found the near surface already gives the central line's depth when its
+    // contacts are centred on the axis (an upright object).
+    let central = contact(object, c, central).map(|found| {
+        if (found.centre - central).norm() < 1e-6 {
+            Contact {
+                depth: Some(depth),
+                ..found
+            }
+        } else if with_depth {
+            Contact {
+                depth: Some(object.depth_along(found.centre, a).unwrap_or(0.0)),
+                ..found
+            }
+        } else {
+            found
+        }
+    });
+    SidewaysLines::Lines { central, shallow }
 }
 
-/// Casts the rays of one contact line along `c` through `p`, approach `a`; `None` if the line
-/// misses the object.
-fn contact(
+/// Casts the rays of one contact line along `c` through `p`; `None` if the line misses the
+/// object. The depth along the approach is left to [`judge`].
+fn contact(object: &Object<'_>, c: Vector3<f32>, p: Point3<f32>) -> Option<Contact> {
+    let plus = object.cast(p + c * object.ray_offset, -c)?;
+    let minus = object.cast(p - c * object.ray_offset, c)?;
+    let centre = Point3::from((plus.point.coords + minus.point.coords) / 2.0);
+    Some(Contact {
+        plus,
+        minus,
+        centre,
+        depth: None,
+    })
+}
+
+/// [`contact`] with the depth along `a` cast too (for contacts cast once and turned).
+fn contact_with_depth(
     object: &Object<'_>,
     a: Vector3<f32>,
     c: Vector3<f32>,
     p: Point3<f32>,
 ) -> Option<Contact> {
-    let plus = object.cast(p + c * object.ray_offset, -c)?;
-    let minus = object.cast(p - c * object.ray_offset, c)?;
-    let centre = Point3::from((plus.point.coords + minus.point.coords) / 2.0);
-    let depth = object.depth_along(centre, a).unwrap_or(0.0);
-    Some(Contact {
-        plus,
-        minus,
-        centre,
-        depth,
+    contact(object, c, p).map(|found| Contact {
+        depth: Some(object.depth_along(found.centre, a).unwrap_or(0.0)),
+        ..found
     })
 }
 
@@ -440,7 +471,7 @@ fn judge(
         plus,
         minus,
         centre,
-        depth: d,
+        depth,
     }) = found
     else {
         return tally.reject(|r| &mut r.no_contact);
@@ -457,6 +488,7 @@ fn judge(
     if cos_worst.is_nan() || cos_worst <= cos_cone {
         return tally.reject(|r| &mut r.slips);
     }
+    let d = depth.unwrap_or_else(|| object.depth_along(centre, a).unwrap_or(0.0));
     let lift = centre.z - object.table;
     let t = match approach {
         Approach::Sideways => d,
