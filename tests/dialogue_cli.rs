@@ -20,10 +20,8 @@ fn fresh_dir(label: &str) -> PathBuf {
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos())
         .unwrap_or(0);
-    let dir = std::env::temp_dir().join(format!(
-        "grove-cli-{label}-{}-{nanos}",
-        std::process::id()
-    ));
+    let dir =
+        std::env::temp_dir().join(format!("grove-cli-{label}-{}-{nanos}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
@@ -57,7 +55,11 @@ fn parse_refuses_with_one_line_naming_the_word() {
 
 #[test]
 fn parse_yaml_and_library_names() {
-    let out = grove(&["parse", "--yaml", "Place the cup, then the sugar and the tea"]);
+    let out = grove(&[
+        "parse",
+        "--yaml",
+        "Place the cup, then the sugar and the tea",
+    ]);
     assert!(out.status.success());
     assert_eq!(
         text(&out.stdout),
@@ -128,6 +130,10 @@ fn teach_a_script_then_list_the_tasks() {
     let out = grove(&["tasks", "--library", &lib]);
     assert!(!out.status.success());
     assert!(text(&out.stdout).starts_with("eket: "));
-    assert!(text(&out.stderr).contains("broken.yaml"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("broken.yaml"),
+        "{}",
+        text(&out.stderr)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,10 +10,7 @@ fn fresh_dir(label: &str) -> PathBuf {
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos())
         .unwrap_or(0);
-    let dir = std::env::temp_dir().join(format!(
-        "grove-it-{label}-{}-{nanos}",
-        std::process::id()
-    ));
+    let dir = std::env::temp_dir().join(format!("grove-it-{label}-{}-{nanos}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
@@ -69,12 +66,14 @@ async fn teach_store_reload_and_run_a_high_level_task() {
     let dialogue = DialogueHandle::spawn(Conversation::new(library, runner.clone()))
         .await
         .unwrap();
-    assert_eq!(
-        dialogue.task_names().await.unwrap(),
-        ["sandwich", "tea"]
-    );
+    assert_eq!(dialogue.task_names().await.unwrap(), ["sandwich", "tea"]);
     let mut answers = Vec::new();
-    for line in ["Make recipe.", "Tea time.", "Sandwich and tea", "Store recipe."] {
+    for line in [
+        "Make recipe.",
+        "Tea time.",
+        "Sandwich and tea",
+        "Store recipe.",
+    ] {
         answers.push(dialogue.hear(line).await.unwrap());
     }
     assert_eq!(answers[2], ["Ok, sandwich and tea. What else?"]);
@@ -84,7 +83,8 @@ async fn teach_store_reload_and_run_a_high_level_task() {
     );
     let tea_time = format!("(AND {SANDWICH} {TEA})");
     let runs: Vec<String> = runner.runs().iter().map(|t| t.to_string()).collect();
-    assert_eq!(runs, [tea_time.clone()], "only the whole task ran, after storing");
+    assert_eq!(runs.len(), 1, "only the whole task ran, after storing");
+    assert_eq!(runs[0], tea_time);
 
     // And it can be run later by its name alone.
     assert_eq!(dialogue.hear("tea time").await.unwrap(), ["Ok, tea time."]);
