@@ -75,8 +75,111 @@ fn check(text: &str, known: &BTreeMap<String, task::Tree>) -> Result<(), TestCas
     Ok(())
 }
 
+/// One object with its words: determiner, adjectives, noun, and maybe a place.
+fn object() -> impl Strategy<Value = String> {
+    (
+        prop::sample::select(&["the ", "a ", "", "my "][..]),
+        prop::collection::vec(
+            prop::sample::select(&["red", "big", "biggest", "smaller", "pretty", "very tall"][..]),
+            0..3,
+        ),
+        prop::sample::select(&["cup", "bar", "leg", "table", "box", "tea-pot"][..]),
+        prop::option::of((
+            prop::sample::select(
+                &[
+                    "on",
+                    "in front of",
+                    "next to",
+                    "onto",
+                    "out of",
+                    "under",
+                    "to the left of",
+                ][..],
+            ),
+            prop::sample::select(&["the shelf", "you", "me", "the small green base"][..]),
+        )),
+    )
+        .prop_map(|(det, adjs, noun, place)| {
+            let mut s = format!(
+                "{det}{}{noun}",
+                adjs.iter().map(|a| format!("{a} ")).collect::<String>()
+            );
+            if let Some((prep, target)) = place {
+                s.push_str(&format!(" {prep} {target}"));
+            }
+            s
+        })
+}
+
+/// A step: a verb and its objects joined by `and` / `or`.
+fn step() -> impl Strategy<Value = String> {
+    (
+        prop::sample::select(
+            &[
+                "place", "put", "stack", "hold", "pick up", "give me", "attach",
+            ][..],
+        ),
+        object(),
+        prop::collection::vec(
+            (prop::sample::select(&[" and ", " or ", ", "][..]), object()),
+            0..3,
+        ),
+        prop::sample::select(&[" and ", " or "][..]),
+    )
+        .prop_map(|(verb, first, rest, last_conj)| {
+            let mut s = format!("{verb} {first}");
+            let n = rest.len();
+            for (k, (conj, obj)) in rest.into_iter().enumerate() {
+                // A list comma needs an `and`/`or` after it: the last joint is never a comma.
+                let conj = if k + 1 == n && conj == ", " {
+                    last_conj
+                } else {
+                    conj
+                };
+                s.push_str(conj);
+                s.push_str(&obj);
+            }
+            s
+        })
+}
+
+/// A whole grammatical instruction: steps joined by `and`/`or`/`then`, some with a
+/// `while holding` clause at the end of their part.
+fn grammatical() -> impl Strategy<Value = String> {
+    prop::collection::vec(
+        (
+            prop::collection::vec((prop::sample::select(&[" and ", " or "][..]), step()), 0..2),
+            step(),
+            prop::option::of(prop::sample::select(&["the leg", "the big red bar"][..])),
+        ),
+        1..4,
+    )
+    .prop_map(|segments| {
+        let mut out = Vec::new();
+        for (more, first, hold) in segments {
+            let mut s = first;
+            for (conj, st) in more {
+                s.push_str(conj);
+                s.push_str(&st);
+            }
+            if let Some(h) = hold {
+                s.push_str(&format!(" while holding {h}"));
+            }
+            out.push(s);
+        }
+        out.join(" then ")
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    #[test]
+    fn grammatical_instructions_parse_and_read_back(text in grammatical()) {
+        let parsed = parse_instruction(&text, &BTreeMap::new());
+        prop_assert!(parsed.is_ok(), "{} refused: {}", text, parsed.err().map(|e| e.to_string()).unwrap_or_default());
+        check(&text, &known())?;
+    }
 
     #[test]
     fn random_word_sequences(text in sentence()) {
