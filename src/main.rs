@@ -22,6 +22,8 @@ enum Command {
     Run(commands::run::Args),
     /// Run the tea-time task with two robots and draw its timing diagram.
     Demo(commands::demo::Args),
+    /// Measure the runtime on large trees and teams.
+    Bench(commands::bench::Args),
     /// Print a tree as indented text, or as Graphviz DOT.
     Show(commands::show::Args),
     /// Turn one English instruction into a task tree.
@@ -32,6 +34,8 @@ enum Command {
     Tasks(commands::tasks::Args),
     /// Learn a task tree from good and bad demonstrations.
     Learn(commands::learn::Args),
+    /// Run a task many times in random worlds and count the order objects were grabbed in.
+    Trials(commands::trials::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,11 +52,13 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::Demo(args) => commands::demo::run(args),
+        Command::Bench(args) => commands::bench::run(args),
         Command::Show(args) => commands::show::run(args),
         Command::Parse(args) => commands::parse::run(args),
         Command::Teach(args) => commands::teach::run(args),
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),
+        Command::Trials(args) => commands::trials::run(args),
     };
     match result {
         Ok(code) => code,

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod demo;
 pub mod learn;
 pub mod parse;
@@ -7,6 +8,7 @@ pub mod run;
 pub mod show;
 pub mod tasks;
 pub mod teach;
+pub mod trials;
 
 use anyhow::Context;
 use grove_framework::task::{self, TaskFile, Tree};

@@ -11,7 +11,11 @@
 //! ```
 
 use super::behaviour::{Act, BehaviourBook, Outcome};
-use super::node::{lock, AgentContext, CoreCell, GoalCore, LeafCore, NodeActor, NodeArgs, NodeCore, Role};
+use super::holds::{kept_hold, kept_holds};
+use super::node::{
+    lock, AgentContext, CoreCell, GoalCore, LeafChild, LeafCore, NodeActor, NodeArgs, NodeCore,
+    Role,
+};
 use super::protocol::{AgentIx, AgentMsg, NodeMsg};
 use super::rules::RuleBook;
 use crate::task::{Node, NodeId, Tree};
@@ -61,6 +65,11 @@ pub(crate) struct AgentState {
     dirty: bool,
     futile: u32,
     release: Option<watch::Sender<bool>>,
+    /// The behaviour being carried out has started holding (HOLD).
+    held: bool,
+    /// The last behaviour that ended, and how: repeated to its leaf if the leaf's actor fails
+    /// before it hears.
+    ended: Option<(NodeId, Outcome)>,
     done: mpsc::UnboundedSender<AgentIx>,
     root_done: bool,
 }
@@ -78,6 +87,7 @@ impl Actor for AgentActor {
         let flat = args.tree.nodes();
         let index: HashMap<&crate::task::Path, usize> =
             flat.iter().enumerate().map(|(i, (p, _))| (p, i)).collect();
+        let kept = kept_holds(&args.tree, &args.rules, &args.behaviours);
         let mut cells = Vec::with_capacity(flat.len());
         let mut parents = Vec::with_capacity(flat.len());
         let mut kids = Vec::with_capacity(flat.len());
@@ -87,20 +97,28 @@ impl Actor for AgentActor {
                     let rule = args.rules.get(&goal.kind).cloned().ok_or_else(|| {
                         format!("no rule for goal kind {} at {path}", goal.kind.head())
                     })?;
-                    let holds = goal
-                        .children
-                        .iter()
-                        .map(|c| {
-                            c.as_leaf()
-                                .is_some_and(|l| args.behaviours.for_leaf(l).holds())
-                        })
-                        .collect();
-                    Role::Goal(GoalCore::new(rule, holds))
+                    let kept = kept_hold(node, &args.rules, &args.behaviours);
+                    let holds = (0..goal.children.len()).map(|c| Some(c) == kept).collect();
+                    let mut core = GoalCore::new(rule, holds);
+                    for (c, child) in goal.children.iter().enumerate() {
+                        if let Some(leaf) = child.as_leaf() {
+                            core.leaves[c] = Some(LeafChild {
+                                id: NodeId(index.get(&path.child(c)).copied().unwrap_or(0) as u32),
+                                leaf: leaf.clone(),
+                                behaviour: args.behaviours.for_leaf(leaf).clone(),
+                            });
+                        }
+                    }
+                    Role::Goal(core)
                 }
-                Node::Leaf(leaf) => Role::Leaf(LeafCore::new(
-                    leaf.clone(),
-                    args.behaviours.for_leaf(leaf).clone(),
-                )),
+                Node::Leaf(leaf) => {
+                    let behaviour = args.behaviours.for_leaf(leaf).clone();
+                    let mut core = LeafCore::new(leaf.clone(), behaviour);
+                    // A HOLD that no WHILE keeps is released as soon as it holds: it picks the
+                    // object up, holds it a moment and puts it down, like any leaf.
+                    core.release_requested = core.behaviour.holds() && !kept.contains(path);
+                    Role::Leaf(core)
+                }
             };
             cells.push(Arc::new(Mutex::new(NodeCore {
                 id: NodeId(i as u32),
@@ -172,6 +190,8 @@ impl Actor for AgentActor {
             dirty: false,
             futile: 0,
             release: None,
+            held: false,
+            ended: None,
             done: args.done,
             root_done: false,
         })
@@ -273,7 +293,9 @@ impl Actor for AgentActor {
                     };
                     state.ctx.recorder.record(&state.ctx.name, &path, kind);
                 }
-                state.tell(leaf, NodeMsg::Finished(outcome));
+                state.tell(leaf, NodeMsg::Finished(outcome.clone()));
+                state.ended = Some((leaf, outcome));
+                state.held = false;
                 state.release = None;
                 state.arm = Arm::Idle;
                 state.decide();
@@ -285,7 +307,12 @@ impl Actor for AgentActor {
                     .recorder
                     .record(&state.ctx.name, &path, EventKind::Step { step });
             }
-            AgentMsg::Holding { leaf } => state.tell(leaf, NodeMsg::HoldStarted),
+            AgentMsg::Holding { leaf } => {
+                if state.arm == (Arm::Working { leaf }) {
+                    state.held = true;
+                    state.tell(leaf, NodeMsg::HoldStarted);
+                }
+            }
             AgentMsg::ReleaseHold { leaf } => {
                 if state.arm == (Arm::Working { leaf }) {
                     if let Some(tx) = &state.release {
@@ -369,6 +396,7 @@ impl AgentState {
             }
         };
         self.arm = Arm::Working { leaf };
+        self.held = false;
         let (tx, rx) = watch::channel(false);
         self.release = Some(tx);
         let recorder = self.ctx.recorder.clone();
@@ -452,6 +480,17 @@ impl AgentState {
             );
         }
         let _ = actor.cast(NodeMsg::Resync);
+        // What this agent told the leaf may have died with its mailbox: say it again (both
+        // messages are ignored by a leaf that already knows).
+        if self.arm == (Arm::Working { leaf: id }) {
+            if self.held {
+                let _ = actor.cast(NodeMsg::HoldStarted);
+            }
+        } else if let Some((leaf, outcome)) = &self.ended {
+            if *leaf == id {
+                let _ = actor.cast(NodeMsg::Finished(outcome.clone()));
+            }
+        }
         // A decision round or an acquisition may have lost a message in the failed mailbox:
         // start over. Claims and behaviours carry on (the node's resync repeats claims).
         match self.arm {

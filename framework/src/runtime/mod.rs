@@ -88,6 +88,7 @@
 
 mod agent;
 mod behaviour;
+mod holds;
 mod node;
 mod protocol;
 mod record;
@@ -95,7 +96,9 @@ mod rules;
 mod team;
 mod transport;
 
-pub use behaviour::{Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome};
+pub use behaviour::{
+    Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome,
+};
 pub use node::MAX_ATTEMPTS;
 pub use protocol::{
     AgentIx, AgentMsg, ClaimVerdict, NodeMsg, Offer, PeerEnvelope, PeerMsg, PeerSnapshot,

@@ -16,6 +16,7 @@
 //! 3. the claim wins when every peer acknowledged it; a lost claim is released to every peer.
 
 use super::behaviour::{Behaviour, Outcome};
+use super::holds::{HoldBook, HoldEntry};
 use super::protocol::{
     AgentIx, AgentMsg, ClaimVerdict, NodeMsg, Offer, PeerEnvelope, PeerMsg, PeerSnapshot,
     ProposalVerdict, Stamp,
@@ -41,6 +42,8 @@ pub(crate) struct AgentContext {
     pub transport: Arc<dyn PeerTransport>,
     pub recorder: Recorder,
     pub body: Arc<dyn Body>,
+    /// Hold admission: which holds conflict, and who this agent knows is on each.
+    pub holds: HoldBook,
 }
 
 /// A node's durable state.
@@ -62,9 +65,18 @@ pub(crate) enum Role {
     Leaf(LeafCore),
 }
 
+/// What a goal node keeps of a leaf child, to evaluate its potential on the leaf's behalf.
+pub(crate) struct LeafChild {
+    pub id: NodeId,
+    pub leaf: Leaf,
+    pub behaviour: Arc<dyn Behaviour>,
+}
+
 pub(crate) struct GoalCore {
     pub rule: Arc<dyn GoalRule>,
     pub children: Vec<Option<ActorRef<NodeMsg>>>,
+    /// The children that are leaves (the rest `None`).
+    pub leaves: Vec<Option<LeafChild>>,
     pub status: Vec<ChildStatus>,
     pub holds: Vec<bool>,
     pub sent: Vec<bool>,
@@ -109,6 +121,7 @@ impl GoalCore {
         GoalCore {
             rule,
             children: vec![None; n],
+            leaves: (0..n).map(|_| None).collect(),
             status: vec![ChildStatus::default(); n],
             holds,
             sent: vec![false; n],
@@ -207,6 +220,10 @@ impl Actor for NodeActor {
         }
         let mut core = lock(&state.cell);
         core.handle(&state.ctx, msg);
+        // Whatever changed, the parent hears of it (a leaf's availability changes with claims
+        // and acquisitions, not only with activation): a status is sent only when it differs.
+        core.report(&state.ctx);
+        core.book_hold(&state.ctx);
         Ok(())
     }
 }
@@ -293,6 +310,10 @@ impl NodeCore {
                 if let Role::Goal(g) = &self.role {
                     if let (Some(Some(c)), Some(&on)) = (g.children.get(child), g.sent.get(child)) {
                         let _ = c.cast(NodeMsg::Activation(on));
+                        // A release sent while the hold's actor was down was lost with it.
+                        if g.released && g.holds[child] {
+                            let _ = c.cast(NodeMsg::ReleaseHold);
+                        }
                     }
                 }
             }
@@ -301,6 +322,49 @@ impl NodeCore {
                 self.report(ctx);
             }
             NodeMsg::Fault => {}
+        }
+    }
+
+    // ----- hold admission (see the `holds` module) -----
+
+    /// For a hold that admission governs: writes what this leaf knows into the agent's hold
+    /// book, and wakes the agent when someone left it (a conflicting hold may be free now).
+    fn book_hold(&self, ctx: &AgentContext) {
+        let Role::Leaf(l) = &self.role else {
+            return;
+        };
+        if !ctx.holds.governs(self.id) {
+            return;
+        }
+        let entry = if l.done {
+            HoldEntry::default()
+        } else {
+            let mut agents: std::collections::BTreeSet<AgentIx> = l
+                .peer_claims
+                .keys()
+                .chain(l.peer_holding.iter())
+                .copied()
+                .collect();
+            if l.mine.is_some() || l.working {
+                agents.insert(ctx.ix);
+            }
+            HoldEntry {
+                agents,
+                mine: l.mine.clone(),
+                working: l.working,
+            }
+        };
+        if ctx.holds.sync(self.id, entry) {
+            self.wake();
+        }
+    }
+
+    /// Whether this agent may take this leaf now: it is free, and if it is a hold, no
+    /// conflicting hold is under way.
+    fn takeable(&self, ctx: &AgentContext) -> bool {
+        match &self.role {
+            Role::Leaf(l) => l.free(self.active) && !ctx.holds.blocked(self.id),
+            Role::Goal(_) => false,
         }
     }
 
@@ -350,10 +414,14 @@ impl NodeCore {
             Role::Goal(g) => ChildStatus {
                 done: g.done,
                 holding: g.status.iter().any(|s| s.holding) && !g.done,
+                available: false,
+                failures: 0,
             },
             Role::Leaf(l) => ChildStatus {
                 done: l.done,
                 holding: !l.done && (l.holding_here || !l.peer_holding.is_empty()),
+                available: l.free(self.active),
+                failures: l.failures,
             },
         }
     }
@@ -400,7 +468,8 @@ impl NodeCore {
             return;
         }
         self.shown = Some(state);
-        ctx.recorder.state(&ctx.name, &self.path, &self.label, state);
+        ctx.recorder
+            .state(&ctx.name, &self.path, &self.label, state);
     }
 
     fn wake(&self) {
@@ -432,7 +501,7 @@ impl NodeCore {
         let active = self.active;
         let reply = match &mut self.role {
             Role::Leaf(l) => {
-                if l.free(active) {
+                if l.free(active) && !ctx.holds.blocked(self.id) {
                     let p = l.behaviour.potential(&l.leaf, ctx.body.as_ref())
                         / f64::from(1 + l.failures);
                     (p > 0.0).then_some(Offer {
@@ -454,17 +523,45 @@ impl NodeCore {
                     g.best = None;
                     g.waiting = 0;
                     for (i, c) in g.children.iter().enumerate() {
-                        if g.sent[i] && !g.status[i].done {
-                            if let Some(c) = c {
-                                g.waiting += 1;
-                                let _ = c.cast(NodeMsg::Bid { round });
+                        // A hold that has started offers nothing more: from then on a WHILE's
+                        // potential is its action's (algorithm 6).
+                        let held = g.holds[i] && g.status[i].holding;
+                        if !g.sent[i] || g.status[i].done || held {
+                            continue;
+                        }
+                        match &g.leaves[i] {
+                            // A leaf child's potential is its behaviour's fitness for this
+                            // agent now, evaluated here on the leaf's behalf (no message) once
+                            // the leaf has reported itself available.
+                            Some(leaf) => {
+                                let s = g.status[i];
+                                if !s.available || ctx.holds.blocked(leaf.id) {
+                                    continue;
+                                }
+                                ctx.recorder.count_evaluation();
+                                let potential =
+                                    leaf.behaviour.potential(&leaf.leaf, ctx.body.as_ref())
+                                        / f64::from(1 + s.failures);
+                                let offer = Offer {
+                                    potential,
+                                    leaf: leaf.id,
+                                };
+                                if potential > 0.0 && g.best.is_none_or(|b| offer.beats(&b)) {
+                                    g.best = Some(offer);
+                                }
+                            }
+                            None => {
+                                if let Some(c) = c {
+                                    g.waiting += 1;
+                                    let _ = c.cast(NodeMsg::Bid { round });
+                                }
                             }
                         }
                     }
                     if g.waiting > 0 {
                         return;
                     }
-                    None
+                    g.best
                 }
             }
         };
@@ -504,13 +601,13 @@ impl NodeCore {
 
     // ----- acquisition: commit the ORs above a leaf, then claim it -----
 
-    fn start(&mut self, _ctx: &AgentContext, acq: u64) {
-        let active = self.active;
+    fn start(&mut self, ctx: &AgentContext, acq: u64) {
         let index = self.index();
+        let takeable = self.takeable(ctx);
         let Role::Leaf(l) = &mut self.role else {
             return;
         };
-        if !l.free(active) {
+        if !takeable {
             self.tell_agent(AgentMsg::AcquireFailed { acq });
             return;
         }
@@ -612,7 +709,6 @@ impl NodeCore {
     }
 
     fn claim(&mut self, ctx: &AgentContext, acq: u64) {
-        let active = self.active;
         let Role::Leaf(l) = &mut self.role else {
             return;
         };
@@ -620,7 +716,11 @@ impl NodeCore {
             return;
         }
         l.acq = None;
-        if !l.free(active) {
+        let takeable = self.takeable(ctx);
+        let Role::Leaf(l) = &mut self.role else {
+            return;
+        };
+        if !takeable {
             self.tell_agent(AgentMsg::ClaimSettled { acq, won: false });
             return;
         }
@@ -720,7 +820,7 @@ impl NodeCore {
     fn peer(&mut self, ctx: &AgentContext, from: AgentIx, msg: PeerMsg) {
         match msg {
             PeerMsg::Claim(stamp) => {
-                let verdict = self.judge_claim(from, stamp.clone());
+                let verdict = self.judge_claim(ctx, from, stamp.clone());
                 self.send(ctx, from, PeerMsg::ClaimReply { stamp, verdict });
             }
             PeerMsg::ClaimReply { stamp, verdict } => {
@@ -791,7 +891,10 @@ impl NodeCore {
             }
             PeerMsg::Withdraw(stamp) => {
                 if let Role::Goal(g) = &mut self.role {
-                    if g.peer_proposals.get(&from).is_some_and(|(s, _)| *s == stamp) {
+                    if g.peer_proposals
+                        .get(&from)
+                        .is_some_and(|(s, _)| *s == stamp)
+                    {
                         g.peer_proposals.remove(&from);
                         self.wake();
                     }
@@ -806,13 +909,15 @@ impl NodeCore {
         }
     }
 
-    fn judge_claim(&mut self, from: AgentIx, stamp: Stamp) -> ClaimVerdict {
+    fn judge_claim(&mut self, ctx: &AgentContext, from: AgentIx, stamp: Stamp) -> ClaimVerdict {
+        // A conflicting hold of mine, earlier or under way, beats a claim for this hold.
+        let hold_beaten = ctx.holds.beats(self.id, &stamp);
         let Role::Leaf(l) = &mut self.role else {
             return ClaimVerdict::Busy;
         };
         if l.done {
             ClaimVerdict::Done
-        } else if l.working || l.mine.as_ref().is_some_and(|m| *m < stamp) {
+        } else if l.working || l.mine.as_ref().is_some_and(|m| *m < stamp) || hold_beaten {
             ClaimVerdict::Busy
         } else {
             l.peer_claims.insert(from, stamp);

@@ -1,8 +1,8 @@
 //! Where a run's events go: a channel drained into the run's [`Trace`], an optional live
 //! listener (for streaming JSON lines in real time), and a `tracing` event for each.
 
-use crate::trace::{Event, EventKind, NodeState};
 use crate::task::Path;
+use crate::trace::{Event, EventKind, NodeState};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use tokio::sync::mpsc;
@@ -18,6 +18,7 @@ pub struct Recorder {
     events: mpsc::UnboundedSender<Event>,
     listener: Option<Listener>,
     messages: Arc<AtomicU64>,
+    evaluations: Arc<AtomicU64>,
 }
 
 impl Recorder {
@@ -30,6 +31,7 @@ impl Recorder {
                 events: tx,
                 listener,
                 messages: Arc::new(AtomicU64::new(0)),
+                evaluations: Arc::new(AtomicU64::new(0)),
             },
             rx,
         )
@@ -50,6 +52,17 @@ impl Recorder {
         self.messages.fetch_add(1, Ordering::Relaxed);
     }
 
+    /// Counts one leaf potential evaluated by its parent on the leaf's behalf (a node visit
+    /// that costs no message).
+    pub fn count_evaluation(&self) {
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Leaf potentials evaluated so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations.load(Ordering::Relaxed)
+    }
+
     /// Node messages handled so far.
     pub fn messages(&self) -> u64 {
         self.messages.load(Ordering::Relaxed)
@@ -58,10 +71,14 @@ impl Recorder {
     /// Records a node's state change.
     pub fn state(&self, agent: &str, path: &Path, node: &str, state: NodeState) {
         tracing::debug!(target: "grove::trace", t = self.now(), agent, path = %path, node, state = %state, "node state");
-        self.record(agent, path, EventKind::State {
-            node: node.to_string(),
-            state,
-        });
+        self.record(
+            agent,
+            path,
+            EventKind::State {
+                node: node.to_string(),
+                state,
+            },
+        );
     }
 
     /// Records any event.

@@ -16,6 +16,12 @@ pub struct ChildStatus {
     /// An agent of the team is holding the child's object in place (a HOLD leaf that has
     /// started holding; for goal nodes, any child holding).
     pub holding: bool,
+    /// For a leaf: this agent may take it now (active, not done, nobody working on it or
+    /// claiming it, not given up on). Always false for goal nodes.
+    pub available: bool,
+    /// For a leaf: how many of this agent's attempts at it failed (its potential is divided by
+    /// one more than this).
+    pub failures: u32,
 }
 
 /// A goal node's view of its children when its rule decides.
@@ -25,7 +31,8 @@ pub struct GoalView<'a> {
     pub children: &'a [ChildStatus],
     /// For exclusive rules (OR): the child the team has committed to, if it has.
     pub committed: Option<usize>,
-    /// Which children are HOLD behaviour leaves.
+    /// Which child is the HOLD leaf this rule keeps holding (see [`GoalRule::keeps_holds`]):
+    /// at most one entry is true.
     pub holds: &'a [bool],
 }
 
@@ -41,8 +48,14 @@ pub trait GoalRule: Send + Sync + 'static {
     fn exclusive(&self) -> bool {
         false
     }
-    /// For WHILE-like rules: when true, the node tells its HOLD children that the hold may end.
+    /// For WHILE-like rules: when true, the node tells its HOLD child that the hold may end.
     fn release_holds(&self, _view: &GoalView<'_>) -> bool {
+        false
+    }
+    /// Whether this rule keeps its first HOLD child holding until [`GoalRule::release_holds`]
+    /// (WHILE). Only that child is marked in [`GoalView::holds`]; a HOLD leaf under any other
+    /// rule (or a second HOLD child) is an ordinary leaf: it is released as soon as it holds.
+    fn keeps_holds(&self) -> bool {
         false
     }
 }

@@ -3,6 +3,7 @@
 
 use super::agent::{AgentActor, AgentArgs};
 use super::behaviour::{BehaviourBook, Body};
+use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook};
 use super::node::AgentContext;
 use super::protocol::{AgentIx, AgentMsg};
 use super::record::{Listener, Recorder};
@@ -87,6 +88,8 @@ pub struct RunReport {
     pub makespan: f64,
     /// Node messages handled, over all agents.
     pub messages: u64,
+    /// Leaf potentials evaluated by parents on their leaves' behalf, over all agents.
+    pub evaluations: u64,
     /// Actors in the run: one per node per agent, plus the agents.
     pub actors: usize,
 }
@@ -180,6 +183,9 @@ impl Team {
                     if goal.kind == GoalKind::While {
                         self.check_while(&path, node)?;
                     }
+                    if path.0.is_empty() {
+                        self.check_nesting(node)?;
+                    }
                 }
                 Node::Leaf(leaf) => {
                     let behaviour = self.behaviours.for_leaf(leaf);
@@ -205,6 +211,26 @@ impl Team {
                     }
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Holds under way form one chain of nested WHILEs (see the runtime's `holds` module), so
+    /// WHILEs nested `d` deep need `d` holders and one more agent to work.
+    fn check_nesting(&self, root: &Node) -> Result<(), RunError> {
+        let depth = while_depth(root, &|n: &Node| {
+            kept_hold(n, &self.rules, &self.behaviours)
+        });
+        let n = self.members.len();
+        if depth >= 2 && n <= depth {
+            return Err(RunError::While {
+                path: Path::root(),
+                why: format!(
+                    "WHILEs nested {depth} deep need {} agents ({depth} holding at once, one \
+                     working), and the team has {n}",
+                    depth + 1
+                ),
+            });
         }
         Ok(())
     }
@@ -252,6 +278,8 @@ impl Team {
         let network = LocalNetwork::new(n, self.delays);
         let transport: Arc<dyn PeerTransport> = network.clone();
         let (done_tx, mut done_rx) = mpsc::unbounded_channel();
+        let kept = kept_holds(&tree, &self.rules, &self.behaviours);
+        let conflicts = holds::conflicts(&tree, |path, _| kept.contains(path));
         let mut agents: Vec<ActorRef<AgentMsg>> = Vec::with_capacity(n);
         let mut handles = Vec::with_capacity(n);
         for (i, member) in self.members.iter().enumerate() {
@@ -265,6 +293,7 @@ impl Team {
                 transport: transport.clone(),
                 recorder: recorder.clone(),
                 body: member.body.clone(),
+                holds: HoldBook::new(conflicts.clone()),
             });
             let spawned = Actor::spawn(
                 None,
@@ -302,7 +331,11 @@ impl Team {
             let Some(agent) = agents.get(fault.agent).cloned() else {
                 continue;
             };
-            let Some(node) = ids.iter().find(|(p, _)| *p == fault.path).map(|(_, id)| *id) else {
+            let Some(node) = ids
+                .iter()
+                .find(|(p, _)| *p == fault.path)
+                .map(|(_, id)| *id)
+            else {
                 continue;
             };
             let at = fault.at;
@@ -326,6 +359,7 @@ impl Team {
             .unwrap_or(false);
         let makespan = recorder.now();
         let messages = recorder.messages();
+        let evaluations = recorder.evaluations();
         for agent in &agents {
             agent.stop(None);
         }
@@ -341,6 +375,7 @@ impl Team {
             completed,
             makespan,
             messages,
+            evaluations,
             actors: n * (tree.root.size() + 1),
             trace,
         })

@@ -6,9 +6,9 @@
 //! seeded random delays; a cluster transport (ractor_cluster) can implement the same trait.
 
 use super::protocol::{AgentIx, AgentMsg, PeerEnvelope};
+use ractor::ActorRef;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use ractor::ActorRef;
 use std::sync::OnceLock;
 use std::time::Duration;
 use tokio::sync::mpsc;
@@ -57,7 +57,11 @@ impl LocalNetwork {
                             let mut last = Instant::now();
                             while let Some((to, env)) = rx.recv().await {
                                 let span = d.max.saturating_sub(d.min).as_nanos() as u64;
-                                let extra = if span == 0 { 0 } else { rng.random_range(0..=span) };
+                                let extra = if span == 0 {
+                                    0
+                                } else {
+                                    rng.random_range(0..=span)
+                                };
                                 let at = (Instant::now() + d.min + Duration::from_nanos(extra))
                                     .max(last);
                                 last = at;

@@ -208,20 +208,19 @@ impl NodeSpec {
                 target,
                 relation,
             } => {
-                let target = match (target, relation) {
-                    (None, None) => None,
-                    (Some(t), Some(r)) => Some(Placement {
-                        target: t.clone(),
-                        relation: r.clone(),
-                    }),
-                    _ => {
-                        return Err(fail(
+                let target =
+                    match (target, relation) {
+                        (None, None) => None,
+                        (Some(t), Some(r)) => Some(Placement {
+                            target: t.clone(),
+                            relation: r.clone(),
+                        }),
+                        _ => return Err(fail(
                             path,
                             "a leaf with a target needs a relation too, and the other way round"
                                 .into(),
-                        ))
-                    }
-                };
+                        )),
+                    };
                 if object.trim().is_empty() || object.contains(char::is_whitespace) {
                     return Err(fail(path, format!("`{object}` is not an object name")));
                 }

@@ -141,17 +141,17 @@ impl<'a> Reader<'_, 'a> {
 
     /// Reads one list; the opening parenthesis is the next token.
     fn node(&mut self) -> Result<Node, NotationError> {
-        let (_, open_at) = self.next().ok_or_else(|| error(self.end, "unexpected end".into()))?;
+        let (_, open_at) = self
+            .next()
+            .ok_or_else(|| error(self.end, "unexpected end".into()))?;
         let (head, head_at) = match self.next() {
             Some((Token::Word(w), at)) => (w, at),
             Some((Token::Close, at)) => return Err(error(at, "`()` is an empty node".into())),
-            Some((Token::Open, at)) => {
-                return Err(error(
-                    at,
-                    "a node must start with its head word (THEN, AND, OR, WHILE or a verb), not `(`"
-                        .into(),
-                ))
-            }
+            Some((Token::Open, at)) => return Err(error(
+                at,
+                "a node must start with its head word (THEN, AND, OR, WHILE or a verb), not `(`"
+                    .into(),
+            )),
             None => return Err(self.unclosed(open_at)),
         };
         let mut items = Vec::new();

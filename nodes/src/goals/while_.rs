@@ -38,6 +38,10 @@ impl GoalRule for While {
         view.children.iter().all(|c| c.done)
     }
 
+    fn keeps_holds(&self) -> bool {
+        true
+    }
+
     fn release_holds(&self, view: &GoalView<'_>) -> bool {
         While::split(view).is_some_and(|(_, action)| view.children[action].done)
     }

@@ -1,0 +1,262 @@
+//! Hold admission: which holds may be under way at once, so that the team never deadlocks with
+//! every free arm holding.
+//!
+//! # The problem
+//!
+//! A hold keeps an agent's arm busy until its WHILE's action is done, and the action needs
+//! another agent. In `(AND (WHILE (HOLD a) X) (WHILE (HOLD b) Y))` with two agents, if both
+//! start holding, nobody is left to do `X` or `Y`: a deadlock that no later decision can undo.
+//!
+//! # The policy: holds under way always form one chain of nested WHILEs
+//!
+//! Two holds *conflict* unless one's WHILE lies inside the other's action subtree. The team
+//! never has two conflicting holds under way (claimed, being picked up, or holding) at once:
+//!
+//! - an agent does not bid for a hold while it knows a conflicting hold is under way (by a
+//!   claim it acknowledged, or a peer's `Holding`), and is woken when that changes;
+//! - a claim for a hold is judged by every peer against the peer's own conflicting claim or
+//!   hold: a peer answers `Busy` if it carries a conflicting hold out, or claimed one with an
+//!   earlier stamp. This is the leaf claim protocol (earliest stamp wins) applied to the set of
+//!   mutually conflicting holds, so two conflicting claims can never both win.
+//!
+//! So the holds under way are the holds of WHILEs nested one inside the other's action: at most
+//! as many as the deepest nesting of WHILEs in the tree. `Team::check` refuses a team with no
+//! more agents than that depth, so at least one agent is always left free, and the innermost
+//! held WHILE's action (active, since its hold is held) always has an agent to work on it:
+//! every hold is eventually released. Independent WHILEs take turns; nested ones run together.
+//! The price is parallelism: two independent WHILEs never hold at the same time, even with
+//! agents to spare.
+
+use super::behaviour::BehaviourBook;
+use super::protocol::{AgentIx, Stamp};
+use super::rules::RuleBook;
+use crate::task::{Node, NodeId, Path, Tree};
+use std::collections::{BTreeSet, HashMap, HashSet};
+use std::sync::Mutex;
+
+/// The index of the child that `node`'s rule keeps holding (a WHILE's first HOLD child), if
+/// `node` is a goal whose rule keeps holds.
+pub(crate) fn kept_hold(
+    node: &Node,
+    rules: &RuleBook,
+    behaviours: &BehaviourBook,
+) -> Option<usize> {
+    let Node::Goal(goal) = node else {
+        return None;
+    };
+    if !rules.get(&goal.kind).is_some_and(|r| r.keeps_holds()) {
+        return None;
+    }
+    goal.children
+        .iter()
+        .position(|c| c.as_leaf().is_some_and(|l| behaviours.for_leaf(l).holds()))
+}
+
+/// The paths of the hold leaves that a WHILE keeps holding until its action is done. Any
+/// other leaf whose behaviour holds (a HOLD outside a WHILE) is released as soon as it holds.
+pub(crate) fn kept_holds(
+    tree: &Tree,
+    rules: &RuleBook,
+    behaviours: &BehaviourBook,
+) -> HashSet<Path> {
+    tree.nodes()
+        .into_iter()
+        .filter_map(|(path, node)| kept_hold(node, rules, behaviours).map(|i| path.child(i)))
+        .collect()
+}
+
+/// What one agent knows of one hold leaf.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct HoldEntry {
+    /// Agents known to be on it: claimed (acknowledged), picking up or holding; this agent too.
+    pub agents: BTreeSet<AgentIx>,
+    /// This agent's own claim on it, pending or being carried out.
+    pub mine: Option<Stamp>,
+    /// This agent is carrying it out.
+    pub working: bool,
+}
+
+/// One agent's book of holds: which holds conflict, and who is on each.
+pub(crate) struct HoldBook {
+    conflicts: HashMap<NodeId, Vec<NodeId>>,
+    entries: Mutex<HashMap<NodeId, HoldEntry>>,
+}
+
+/// The hold leaves of `tree` that their WHILE keeps holding (`is_hold` says which leaf is a
+/// WHILE's hold), each with the holds it conflicts with.
+pub(crate) fn conflicts(
+    tree: &Tree,
+    is_hold: impl Fn(&Path, &Node) -> bool,
+) -> HashMap<NodeId, Vec<NodeId>> {
+    // Each hold: its id, and the paths of its WHILE's action children.
+    let nodes = tree.nodes();
+    let mut holds: Vec<(NodeId, Path, Vec<Path>)> = Vec::new();
+    for (id, (path, node)) in nodes.iter().enumerate() {
+        if is_hold(path, node) {
+            let Some(parent) = path.0.split_last().map(|(_, p)| Path(p.to_vec())) else {
+                continue;
+            };
+            let siblings = tree.get(&parent).map_or(0, |p| p.children().len());
+            let actions = (0..siblings)
+                .map(|i| parent.child(i))
+                .filter(|p| p != path)
+                .collect();
+            holds.push((NodeId(id as u32), parent, actions));
+        }
+    }
+    let inside = |w: &Path, actions: &[Path]| actions.iter().any(|a| w.0.starts_with(&a.0));
+    let mut out = HashMap::new();
+    for (id, w, actions) in &holds {
+        let others = holds
+            .iter()
+            .filter(|(o, ow, oa)| o != id && !inside(ow, actions) && !inside(w, oa))
+            .map(|(o, _, _)| *o)
+            .collect();
+        out.insert(*id, others);
+    }
+    out
+}
+
+impl HoldBook {
+    /// A book for holds that conflict as `conflicts` says, nobody on any yet.
+    pub fn new(conflicts: HashMap<NodeId, Vec<NodeId>>) -> HoldBook {
+        HoldBook {
+            conflicts,
+            entries: Mutex::new(HashMap::new()),
+        }
+    }
+
+    fn entries(&self) -> std::sync::MutexGuard<'_, HashMap<NodeId, HoldEntry>> {
+        self.entries.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Whether `leaf` is a hold that admission governs.
+    pub fn governs(&self, leaf: NodeId) -> bool {
+        self.conflicts.contains_key(&leaf)
+    }
+
+    /// Whether a hold conflicting with `hold` is under way or claimed, as far as this agent
+    /// knows: then `hold` must wait.
+    pub fn blocked(&self, hold: NodeId) -> bool {
+        let Some(others) = self.conflicts.get(&hold) else {
+            return false;
+        };
+        let entries = self.entries();
+        others
+            .iter()
+            .any(|o| entries.get(o).is_some_and(|e| !e.agents.is_empty()))
+    }
+
+    /// Whether this agent's own claim on a hold conflicting with `hold` beats a peer's claim
+    /// stamped `stamp` (it is earlier, or already being carried out).
+    pub fn beats(&self, hold: NodeId, stamp: &Stamp) -> bool {
+        let Some(others) = self.conflicts.get(&hold) else {
+            return false;
+        };
+        let entries = self.entries();
+        others.iter().any(|o| {
+            entries
+                .get(o)
+                .is_some_and(|e| e.working || e.mine.as_ref().is_some_and(|m| m < stamp))
+        })
+    }
+
+    /// Records what the leaf `hold` knows now. Returns true when an agent left it (a hold
+    /// waiting on it may be free now).
+    pub fn sync(&self, hold: NodeId, entry: HoldEntry) -> bool {
+        let mut entries = self.entries();
+        let old = entries.entry(hold).or_default();
+        if *old == entry {
+            return false;
+        }
+        let left = old.agents.iter().any(|a| !entry.agents.contains(a));
+        *old = entry;
+        left
+    }
+}
+
+/// How deeply WHILEs nest in `node`: 1 for a WHILE whose action holds no WHILE, and one more
+/// for each WHILE nested in an action. `hold_of` gives, for a WHILE, the index of its hold
+/// child, and `None` for any other node.
+pub(crate) fn while_depth(node: &Node, hold_of: &impl Fn(&Node) -> Option<usize>) -> usize {
+    let below = |skip: Option<usize>| {
+        node.children()
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != skip)
+            .map(|(_, c)| while_depth(c, hold_of))
+            .max()
+            .unwrap_or(0)
+    };
+    match hold_of(node) {
+        Some(h) => 1 + below(Some(h)),
+        None => below(None),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::parse;
+
+    fn holds_of(text: &str) -> (Tree, HashMap<NodeId, Vec<NodeId>>) {
+        let tree = parse(text).unwrap();
+        let c = conflicts(&tree, |_, n| n.as_leaf().is_some_and(|l| l.is_hold()));
+        (tree, c)
+    }
+
+    fn id(tree: &Tree, path: &[usize]) -> NodeId {
+        let i = tree.nodes().iter().position(|(p, _)| p.0 == path).unwrap();
+        NodeId(i as u32)
+    }
+
+    #[test]
+    fn independent_whiles_conflict_nested_ones_do_not() {
+        let (tree, c) = holds_of(
+            "(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (WHILE (HOLD c) (PLACE y))))",
+        );
+        let (a, b, cc) = (
+            id(&tree, &[0, 0]),
+            id(&tree, &[1, 0]),
+            id(&tree, &[1, 1, 0]),
+        );
+        assert_eq!(c[&a], vec![b, cc]);
+        assert_eq!(c[&b], vec![a]);
+        assert_eq!(c[&cc], vec![a]);
+    }
+
+    #[test]
+    fn a_claim_blocks_and_beats_conflicting_holds_only() {
+        let (tree, c) = holds_of("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))");
+        let (a, b) = (id(&tree, &[0, 0]), id(&tree, &[1, 0]));
+        let book = HoldBook::new(c);
+        let stamp = |nanos| Stamp {
+            nanos,
+            agent: "r".into(),
+        };
+        assert!(!book.blocked(b));
+        let mine = HoldEntry {
+            agents: [AgentIx(0)].into(),
+            mine: Some(stamp(5)),
+            working: false,
+        };
+        assert!(!book.sync(a, mine));
+        assert!(book.blocked(b) && !book.blocked(a));
+        assert!(book.beats(b, &stamp(6)) && !book.beats(b, &stamp(4)));
+        assert!(book.sync(a, HoldEntry::default()), "leaving is news");
+        assert!(!book.blocked(b));
+    }
+
+    #[test]
+    fn depth_counts_whiles_nested_in_actions() {
+        let hold_of = |n: &Node| {
+            matches!(n, Node::Goal(g) if g.kind == crate::task::GoalKind::While).then_some(0)
+        };
+        let t = parse("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))").unwrap();
+        assert_eq!(while_depth(&t.root, &hold_of), 1);
+        let t = parse("(WHILE (HOLD a) (THEN (PLACE x) (WHILE (HOLD b) (PLACE y))))").unwrap();
+        assert_eq!(while_depth(&t.root, &hold_of), 2);
+        let t = parse("(THEN (PLACE x) (PLACE y))").unwrap();
+        assert_eq!(while_depth(&t.root, &hold_of), 0);
+    }
+}

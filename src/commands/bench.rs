@@ -1,0 +1,197 @@
+//! `grove bench`: how fast the runtime carries large trees out.
+//!
+//! Two trees — a flat AND of 1,000 leaves and a nested tree of about 1,000 nodes (THEN / AND /
+//! OR, four children each) — with 1, 4 and 10 agents. Each configuration runs in a child process
+//! of its own, so its peak memory is its own. Behaviours take one virtual second each, so the
+//! figures measure the runtime (actors, messages, claims), not motions.
+
+use anyhow::Context;
+use grove_framework::runtime::{
+    block_on_virtual, Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability,
+    Outcome, Team,
+};
+use grove_framework::task::{GoalKind, Leaf, Node, Tree};
+use nalgebra::Point3;
+use std::process::{Command, ExitCode};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Arguments of `grove bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Leaves of the flat AND.
+    #[arg(long, default_value_t = 1000)]
+    leaves: usize,
+    /// Team sizes to try, comma-separated.
+    #[arg(long, default_value = "1,4,10", value_delimiter = ',')]
+    agents: Vec<usize>,
+    /// Run one configuration in this process (`flat:10`, `nested:4`) and print its line.
+    #[arg(long, hide = true)]
+    only: Option<String>,
+}
+
+/// A body that knows every object, at a pseudo-random fitness per agent and object.
+struct BenchBody {
+    salt: u64,
+}
+
+impl BenchBody {
+    fn fitness(&self, object: &str) -> f64 {
+        // FNV-1a: cheap, deterministic, different for each agent.
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ self.salt;
+        for b in object.bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+        0.1 + (h % 1000) as f64 / 1000.0
+    }
+}
+
+impl Body for BenchBody {
+    fn capability(&self, object: &str) -> Option<Capability> {
+        Some(Capability {
+            distance_score: self.fitness(object),
+            grasp_score: 1.0,
+            reachable: true,
+        })
+    }
+    fn locate(&self, _: &str) -> Option<Point3<f32>> {
+        Some(Point3::origin())
+    }
+    fn destination(&self, _: &Leaf) -> Option<Point3<f32>> {
+        Some(Point3::origin())
+    }
+    fn hold_pose(&self, _: &str) -> Option<Point3<f32>> {
+        None
+    }
+    fn move_to(&self, _: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> {
+        Box::pin(async { Ok(()) })
+    }
+    fn close_gripper(&self, _: &str) -> BoxFuture<'_, Result<(), BodyError>> {
+        Box::pin(async { Ok(()) })
+    }
+    fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> {
+        Box::pin(async { Ok(()) })
+    }
+}
+
+/// A behaviour that takes one virtual second; its potential is the body's distance score.
+struct OneSecond;
+
+impl Behaviour for OneSecond {
+    fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
+        body.capability(&leaf.object)
+            .map_or(0.0, |c| c.distance_score)
+    }
+    fn perform(&self, _act: Act) -> BoxFuture<'static, Outcome> {
+        Box::pin(async {
+            tokio::time::sleep(Duration::from_secs(1)).await;
+            Outcome::Done
+        })
+    }
+}
+
+fn flat(leaves: usize) -> Tree {
+    Tree::new(Node::and(
+        (0..leaves).map(|i| Node::leaf("PLACE", &format!("o{i}"))).collect(),
+    ))
+}
+
+/// A tree of about `target` nodes: levels of four children, goal kinds cycling THEN, AND, OR.
+fn nested(target: usize) -> Tree {
+    fn grow(depth: usize, next: &mut usize, level: usize) -> Node {
+        if depth == 0 {
+            *next += 1;
+            return Node::leaf("PLACE", &format!("o{next}"));
+        }
+        let kind = [GoalKind::Then, GoalKind::And, GoalKind::Or][level % 3].clone();
+        Node::goal(
+            kind,
+            (0..4).map(|_| grow(depth - 1, next, level + 1)).collect(),
+        )
+    }
+    // 4^5 = 1024 leaves is 1365 nodes; depth 5 under a root AND of 3 depth-4 subtrees ≈ 1000.
+    let mut next = 0;
+    let per = (target + 170) / 341; // a depth-4 subtree has 341 nodes
+    Tree::new(Node::and(
+        (0..per.max(2)).map(|i| grow(4, &mut next, i)).collect(),
+    ))
+}
+
+fn peak_memory_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    status
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse().ok())
+}
+
+fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
+    let (kind, agents) = config
+        .split_once(':')
+        .context("--only takes flat:N or nested:N")?;
+    let agents: usize = agents.parse().context("agent count")?;
+    let tree = match kind {
+        "flat" => flat(leaves),
+        "nested" => nested(1000),
+        other => anyhow::bail!("unknown tree `{other}`"),
+    };
+    let mut team = Team::new(
+        grove_nodes::standard_rules(),
+        BehaviourBook::new(Arc::new(OneSecond)),
+    );
+    for a in 0..agents {
+        team = team.member(format!("robot{}", a + 1), Arc::new(BenchBody { salt: a as u64 }));
+    }
+    let started = Instant::now();
+    let report = block_on_virtual(team.run(&tree))??;
+    let wall = started.elapsed();
+    anyhow::ensure!(report.completed, "the run did not complete");
+    let visits = report.messages + report.evaluations;
+    let per_visit = wall.as_nanos() as f64 / visits.max(1) as f64;
+    println!(
+        "{:<7} {:>5} {:>6} {:>7} {:>9.1} {:>9} {:>9} {:>11.0} {:>8.0} {:>9}",
+        kind,
+        tree.root.size(),
+        agents,
+        report.actors,
+        wall.as_secs_f64() * 1e3,
+        report.messages,
+        report.evaluations,
+        report.messages as f64 / wall.as_secs_f64(),
+        per_visit,
+        peak_memory_kib().map_or("?".to_string(), |k| format!("{:.1}", k as f64 / 1024.0)),
+    );
+    println!("        virtual makespan {:.0} s", report.makespan);
+    Ok(())
+}
+
+/// Runs `grove bench`.
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if let Some(config) = &args.only {
+        one(config, args.leaves)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{:<7} {:>5} {:>6} {:>7} {:>9} {:>9} {:>9} {:>11} {:>8} {:>9}",
+        "tree", "nodes", "agents", "actors", "wall ms", "messages", "evals", "msgs/s", "ns/visit",
+        "peak MiB"
+    );
+    println!("(wall: spawning every actor, the whole run and stopping; a visit is a node message");
+    println!(" handled or a leaf potential evaluated by its parent; peak: the child process's RSS)");
+    let exe = std::env::current_exe().context("finding the grove binary")?;
+    for kind in ["flat", "nested"] {
+        for &agents in &args.agents {
+            let out = Command::new(&exe)
+                .args(["bench", "--leaves", &args.leaves.to_string()])
+                .args(["--only", &format!("{kind}:{agents}")])
+                .output()
+                .context("running a benchmark child")?;
+            print!("{}", String::from_utf8_lossy(&out.stdout));
+            if !out.status.success() {
+                eprint!("{}", String::from_utf8_lossy(&out.stderr));
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
