@@ -34,7 +34,6 @@ enum Command {
     Tasks(commands::tasks::Args),
     /// Learn a task tree from good and bad demonstrations.
     Learn(commands::learn::Args),
-    /// Run a task many times in random worlds and count the order objects were grabbed in.
 }
 
 fn main() -> ExitCode {
