@@ -2,7 +2,7 @@
 //! prepositions, particles, pronouns and the few words the grammar refuses.
 //!
 //! Open classes (verbs, adjectives, nouns) are *not* listed: any word can be a verb or a noun,
-//! and its place in the sentence decides which. The short list of [`is_common_verb`] only helps
+//! and its place in the sentence decides which. The short list of common verbs only helps
 //! to tell a new clause from another object after a conjunction (`… then stack cups`), and to
 //! turn `-ing` forms back into verbs (`placing` → `place`).
 
