@@ -14,6 +14,10 @@
 //!   It carries tasks out through a [`TaskRunner`], which the runtime provides.
 //! * [`Library`] — stored tasks, one YAML file each, written atomically.
 //!
+//! On the command line: `grove parse "<sentence>" [--yaml] [--library DIR]`,
+//! `grove teach [--library DIR] [--script FILE]` and `grove tasks [--library DIR]`; the
+//! library folder defaults to `$GROVE_LIBRARY`, else `./grove-tasks` ([`default_dir`]).
+//!
 //! ```text
 //!  human line ──▶ DialogueManager (actor) ──▶ Conversation ──▶ parse_instruction ──▶ Tree
 //!                                                  │  store ──▶ Library (folder of YAML)
