@@ -8,7 +8,8 @@ use grove_agents::{robots_from_arg, Metric, Setup};
 use grove_framework::runtime::block_on_virtual;
 use grove_framework::{parse, picture, task, verify};
 
-const SANDWICH: &str = "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))";
+const SANDWICH: &str =
+    "(THEN (PLACE left_bread) (OR (PLACE meat) (PLACE lettuce)) (PLACE right_bread))";
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let robots = std::env::args().nth(1).unwrap_or_else(|| "2".into());
@@ -17,7 +18,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (report, _world) = block_on_virtual(setup.run(|team| team))??;
     print!("{}", picture::timeline_text(&report.trace));
     let verdict = verify::check(&setup.tree, &report.trace);
-    println!("checker: {}", if verdict.is_ok() { "every constraint kept" } else { "VIOLATIONS" });
+    println!(
+        "checker: {}",
+        if verdict.is_ok() {
+            "every constraint kept"
+        } else {
+            "VIOLATIONS"
+        }
+    );
     task::write_atomically(
         std::path::Path::new("sandwich.svg"),
         picture::timing_svg(&setup.tree, &report.trace).as_bytes(),

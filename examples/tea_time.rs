@@ -17,7 +17,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (report, _world) = block_on_virtual(setup.run(|team| team))??;
     print!("\n{}", picture::timeline_text(&report.trace));
     let verdict = verify::check(&setup.tree, &report.trace);
-    println!("checker: {}", if verdict.is_ok() { "every constraint kept" } else { "VIOLATIONS" });
+    println!(
+        "checker: {}",
+        if verdict.is_ok() {
+            "every constraint kept"
+        } else {
+            "VIOLATIONS"
+        }
+    );
     if !verdict.is_ok() {
         println!("{verdict}");
     }

@@ -24,14 +24,35 @@ fn notation_round_trips_exactly() {
 fn malformed_trees_name_line_column_and_token() {
     let cases = [
         ("", "line 1, column 1: the tree is empty"),
-        ("PLACE cup", "line 1, column 1: `PLACE`: a tree starts with `(`"),
+        (
+            "PLACE cup",
+            "line 1, column 1: `PLACE`: a tree starts with `(`",
+        ),
         ("(THEN (PLACE cup) (PLACE tea)", "never closed"),
-        ("(THEN (PLACE cup) (PLACE tea)))", "line 1, column 31: `)` closes nothing"),
-        ("(OR (PLACE cup))", "line 1, column 2: OR needs two or more children, it has 1"),
-        ("(THEN\n  (PLACE)\n  (PLACE tea))", "line 2, column 4: `(PLACE)` names no object"),
-        ("(PLACE cup shelf)", "line 1, column 12: `shelf`: a behaviour takes an object"),
-        ("(WHILE (PLACE a) (PLACE b))", "WHILE needs a (HOLD object) child"),
-        ("(THEN () (PLACE a))", "line 1, column 8: `()` is an empty node"),
+        (
+            "(THEN (PLACE cup) (PLACE tea)))",
+            "line 1, column 31: `)` closes nothing",
+        ),
+        (
+            "(OR (PLACE cup))",
+            "line 1, column 2: OR needs two or more children, it has 1",
+        ),
+        (
+            "(THEN\n  (PLACE)\n  (PLACE tea))",
+            "line 2, column 4: `(PLACE)` names no object",
+        ),
+        (
+            "(PLACE cup shelf)",
+            "line 1, column 12: `shelf`: a behaviour takes an object",
+        ),
+        (
+            "(WHILE (PLACE a) (PLACE b))",
+            "WHILE needs a (HOLD object) child",
+        ),
+        (
+            "(THEN () (PLACE a))",
+            "line 1, column 8: `()` is an empty node",
+        ),
     ];
     for (text, want) in cases {
         let got = parse(text).unwrap_err().to_string();
@@ -49,21 +70,35 @@ fn task_files_in_yaml_json_and_nested_form() {
     let nested = "tree:\n  kind: THEN\n  children:\n    - {verb: PLACE, object: cup}\n    - kind: AND\n      children: [{verb: PLACE, object: sugar}, {verb: PLACE, object: tea}]\n";
     assert_eq!(TaskFile::from_text(nested, "n.yaml").unwrap().1, tree);
     // Written back, it reads the same.
-    assert_eq!(TaskFile::from_text(&file.to_yaml(), "back.yaml").unwrap().1, tree);
+    assert_eq!(
+        TaskFile::from_text(&file.to_yaml(), "back.yaml").unwrap().1,
+        tree
+    );
 }
 
 #[test]
 fn task_file_errors_name_the_file_and_the_place() {
     let bad = [
-        ("tree: (THEN (PLACE cup)\n", "bad.yaml: in `tree`, line 1, column"),
+        (
+            "tree: (THEN (PLACE cup)\n",
+            "bad.yaml: in `tree`, line 1, column",
+        ),
         ("{\"tree\": 3", "bad.yaml: "),
         ("name: x\n", "bad.yaml: "),
-        ("tree: {kind: AND, children: [{verb: PLACE, object: cup}]}\n", "at node []: AND needs two or more children"),
-        ("tree: {kind: THEN, children: [{object: a}, {object: b, target: c}]}\n", "at node [1]: a leaf with a target needs a relation"),
+        (
+            "tree: {kind: AND, children: [{verb: PLACE, object: cup}]}\n",
+            "at node []: AND needs two or more children",
+        ),
+        (
+            "tree: {kind: THEN, children: [{object: a}, {object: b, target: c}]}\n",
+            "at node [1]: a leaf with a target needs a relation",
+        ),
         ("tree: (PLACE cup)\ncolour: red\n", "bad.yaml: "),
     ];
     for (text, want) in bad {
-        let got = TaskFile::from_text(text, "bad.yaml").unwrap_err().to_string();
+        let got = TaskFile::from_text(text, "bad.yaml")
+            .unwrap_err()
+            .to_string();
         assert!(got.contains(want), "{text:?}: got `{got}`, want `{want}`");
     }
 }

@@ -6,10 +6,18 @@ use grove_framework::runtime::{block_on_virtual, Delays};
 use std::time::Duration;
 
 fn trace_of(seed: u64) -> String {
-    let tree = parse("(AND (THEN (PLACE a) (OR (PLACE b) (PLACE c))) (AND (PLACE d) (PLACE e) (PLACE f)))").unwrap();
-    let setup = Setup::generated(tree, &robots_from_arg("3").unwrap(), seed, Metric::Grasp).unwrap();
+    let tree = parse(
+        "(AND (THEN (PLACE a) (OR (PLACE b) (PLACE c))) (AND (PLACE d) (PLACE e) (PLACE f)))",
+    )
+    .unwrap();
+    let setup =
+        Setup::generated(tree, &robots_from_arg("3").unwrap(), seed, Metric::Grasp).unwrap();
     let (report, _) = block_on_virtual(setup.run(|t| {
-        t.delays(Delays { min: Duration::ZERO, max: Duration::from_millis(80), seed })
+        t.delays(Delays {
+            min: Duration::ZERO,
+            max: Duration::from_millis(80),
+            seed,
+        })
     }))
     .unwrap()
     .unwrap();

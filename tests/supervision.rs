@@ -21,10 +21,10 @@ fn setup() -> Setup {
 async fn failed_node_actors_restart_with_their_state() {
     let setup = setup();
     let faults = [
-        (2.0, 0, vec![]),        // robot1's root, while both robots work
-        (3.0, 0, vec![0, 0]),    // the leaf robot1 is working on
-        (6.0, 1, vec![1]),       // robot2's THEN of the tea branch
-        (7.5, 1, vec![0, 1]),    // robot2's OR, around when it is decided
+        (2.0, 0, vec![]),     // robot1's root, while both robots work
+        (3.0, 0, vec![0, 0]), // the leaf robot1 is working on
+        (6.0, 1, vec![1]),    // robot2's THEN of the tea branch
+        (7.5, 1, vec![0, 1]), // robot2's OR, around when it is decided
     ];
     let (report, _) = setup
         .run(|mut team| {

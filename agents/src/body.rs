@@ -76,8 +76,8 @@ pub fn placement(
     let p = match base {
         "on" | "onto" | "on+top+of" | "in" | "into" | "inside" | "over" | "above" | "upon"
         | "on+to" | "across" => Point3::new(target.x, target.y, top),
-        "next+to" | "beside" | "by" | "near" | "adjacent+to" | "at" | "with" | "to"
-        | "against" | "along" | "alongside" | "around" | "close+to" => {
+        "next+to" | "beside" | "by" | "near" | "adjacent+to" | "at" | "with" | "to" | "against"
+        | "along" | "alongside" | "around" | "close+to" => {
             let q = target - left * side;
             Point3::new(q.x, q.y, on_table)
         }
@@ -97,8 +97,8 @@ pub fn placement(
             let q = target - left * side;
             Point3::new(q.x, q.y, on_table)
         }
-        "under" | "below" | "beneath" | "underneath" | "between" | "among" | "out+of"
-        | "off" | "from" | "away+from" => {
+        "under" | "below" | "beneath" | "underneath" | "between" | "among" | "out+of" | "off"
+        | "from" | "away+from" => {
             let q = target - left * (side + 0.05);
             Point3::new(q.x, q.y, on_table)
         }
@@ -220,9 +220,9 @@ impl Body for SimBody {
                 Err(GripFailure::NotThere) => Err(BodyError::Other(format!(
                     "the gripper is not at {object} (it moved)"
                 ))),
-                Err(GripFailure::Taken) => {
-                    Err(BodyError::Other(format!("{object} is held by another robot")))
-                }
+                Err(GripFailure::Taken) => Err(BodyError::Other(format!(
+                    "{object} is held by another robot"
+                ))),
             }
         })
     }

@@ -348,22 +348,24 @@ pub fn build_world(
             continue;
         }
         let object = generate(&name, &probe, &robots, &mut rng, &taken)?;
-        taken.push(Point3::new(object.pose.translation.x, object.pose.translation.y, 0.0));
+        taken.push(Point3::new(
+            object.pose.translation.x,
+            object.pose.translation.y,
+            0.0,
+        ));
         if let Some(g) = object.goal {
             taken.push(Point3::new(g.x, g.y, 0.0));
         }
         objects.push(object);
     }
     // Objects placed by hand get a goal spot too, if they lack one.
-    for i in 0..objects.len() {
-        if objects[i].goal.is_none() {
-            let half = objects[i].shape.height() / 2.0;
-            if let Some(g) = free_spot(&mut rng, &taken, |p| {
-                (0..robots.len()).any(|r| probe.reaches(r, &Point3::new(p.x, p.y, half)))
-            }) {
-                taken.push(g);
-                objects[i].goal = Some(Point3::new(g.x, g.y, half));
-            }
+    for object in objects.iter_mut().filter(|o| o.goal.is_none()) {
+        let half = object.shape.height() / 2.0;
+        if let Some(g) = free_spot(&mut rng, &taken, |p| {
+            (0..robots.len()).any(|r| probe.reaches(r, &Point3::new(p.x, p.y, half)))
+        }) {
+            taken.push(g);
+            object.goal = Some(Point3::new(g.x, g.y, half));
         }
     }
     Ok(World::new(objects, robots, seed))
@@ -496,13 +498,25 @@ pub struct Setup {
 impl Setup {
     /// A task in the default world: `robots` around the table, every object a leaf names
     /// generated from `seed`.
-    pub fn generated(tree: Tree, robots: &[RobotSpec], seed: u64, metric: Metric) -> Result<Setup, ScenarioError> {
+    pub fn generated(
+        tree: Tree,
+        robots: &[RobotSpec],
+        seed: u64,
+        metric: Metric,
+    ) -> Result<Setup, ScenarioError> {
         let world = build_world(&tree, place_robots(robots)?, &[], seed)?;
         let weights = match metric {
             Metric::Grasp => Weights::default(),
-            Metric::Distance => Weights { grasp: 0.0, ..Weights::default() },
+            Metric::Distance => Weights {
+                grasp: 0.0,
+                ..Weights::default()
+            },
         };
-        Ok(Setup { tree, world, weights })
+        Ok(Setup {
+            tree,
+            world,
+            weights,
+        })
     }
 
     /// A scenario file's task and world; `robots` (from `--robots`) replaces the file's team
@@ -534,7 +548,8 @@ impl Setup {
     pub async fn run(
         &self,
         configure: impl FnOnce(Team) -> Team,
-    ) -> Result<(grove_framework::runtime::RunReport, World), grove_framework::runtime::RunError> {
+    ) -> Result<(grove_framework::runtime::RunReport, World), grove_framework::runtime::RunError>
+    {
         let (team, shared) = sim_team(self.world.clone(), self.weights);
         let report = configure(team).run(&self.tree).await?;
         let world = crate::world::lock(&shared).clone();

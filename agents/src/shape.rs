@@ -40,9 +40,11 @@ impl ObjectShape {
     /// callers rotate them upright with [`ObjectShape::upright`]).
     pub fn to_parry(&self) -> SharedShape {
         match *self {
-            ObjectShape::Box { size } => SharedShape::new(Cuboid::new(
-                nalgebra::Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
-            )),
+            ObjectShape::Box { size } => SharedShape::new(Cuboid::new(nalgebra::Vector3::new(
+                size[0] / 2.0,
+                size[1] / 2.0,
+                size[2] / 2.0,
+            ))),
             ObjectShape::Cylinder { radius, height } => {
                 SharedShape::new(Cylinder::new(height / 2.0, radius))
             }

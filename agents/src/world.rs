@@ -94,7 +94,7 @@ impl World {
             objects,
             robots,
             cache,
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0f_3a11),
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0f3a),
         }
     }
 
@@ -164,7 +164,11 @@ impl World {
             self.robots[robot].holding = Some(object);
             Ok(())
         } else {
-            let nudge = Vector3::new(self.rng.random_range(-0.03..0.03), self.rng.random_range(-0.03..0.03), 0.0);
+            let nudge = Vector3::new(
+                self.rng.random_range(-0.03..0.03),
+                self.rng.random_range(-0.03..0.03),
+                0.0,
+            );
             let obj = &mut self.objects[object];
             obj.pose.translation.vector += nudge;
             obj.knocks += 1;

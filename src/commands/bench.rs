@@ -92,7 +92,9 @@ impl Behaviour for OneSecond {
 
 fn flat(leaves: usize) -> Tree {
     Tree::new(Node::and(
-        (0..leaves).map(|i| Node::leaf("PLACE", &format!("o{i}"))).collect(),
+        (0..leaves)
+            .map(|i| Node::leaf("PLACE", &format!("o{i}")))
+            .collect(),
     ))
 }
 
@@ -141,7 +143,10 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
         BehaviourBook::new(Arc::new(OneSecond)),
     );
     for a in 0..agents {
-        team = team.member(format!("robot{}", a + 1), Arc::new(BenchBody { salt: a as u64 }));
+        team = team.member(
+            format!("robot{}", a + 1),
+            Arc::new(BenchBody { salt: a as u64 }),
+        );
     }
     let started = Instant::now();
     let report = block_on_virtual(team.run(&tree))??;
@@ -174,11 +179,21 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     println!(
         "{:<7} {:>5} {:>6} {:>7} {:>9} {:>9} {:>9} {:>11} {:>8} {:>9}",
-        "tree", "nodes", "agents", "actors", "wall ms", "messages", "evals", "msgs/s", "ns/visit",
+        "tree",
+        "nodes",
+        "agents",
+        "actors",
+        "wall ms",
+        "messages",
+        "evals",
+        "msgs/s",
+        "ns/visit",
         "peak MiB"
     );
     println!("(wall: spawning every actor, the whole run and stopping; a visit is a node message");
-    println!(" handled or a leaf potential evaluated by its parent; peak: the child process's RSS)");
+    println!(
+        " handled or a leaf potential evaluated by its parent; peak: the child process's RSS)"
+    );
     let exe = std::env::current_exe().context("finding the grove binary")?;
     for kind in ["flat", "nested"] {
         for &agents in &args.agents {

@@ -16,7 +16,11 @@ use std::time::Duration;
 #[derive(clap::Args)]
 pub struct Args {
     /// The task: a tree in notation, or a task file (YAML/JSON).
-    #[arg(long, conflicts_with = "scenario", required_unless_present = "scenario")]
+    #[arg(
+        long,
+        conflicts_with = "scenario",
+        required_unless_present = "scenario"
+    )]
     pub task: Option<String>,
     /// A scenario file: task, team and objects (YAML/JSON).
     #[arg(long)]
