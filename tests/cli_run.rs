@@ -12,24 +12,39 @@ fn grove(args: &[&str]) -> std::process::Output {
 #[test]
 fn run_json_prints_one_state_change_per_line() {
     let tree = "(THEN (PLACE cup) (AND (PLACE sugar) (PLACE tea)))";
-    let out = grove(&["run", "--task", tree, "--robots", "2", "--seed", "3", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = grove(&[
+        "run", "--task", tree, "--robots", "2", "--seed", "3", "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8(out.stdout).unwrap();
     let mut states = 0;
     let mut done_leaves = std::collections::BTreeSet::new();
     for line in stdout.lines() {
         let v: serde_json::Value = serde_json::from_str(line).expect("every line is JSON");
-        assert!(v["t"].is_number() && v["agent"].is_string() && v["path"].is_array(), "{line}");
+        assert!(
+            v["t"].is_number() && v["agent"].is_string() && v["path"].is_array(),
+            "{line}"
+        );
         if let Some(state) = v.get("state") {
             states += 1;
             assert!(v["node"].is_string(), "{line}");
             let s = state.as_str().unwrap();
-            assert!(["inactive", "active", "working", "done"].contains(&s), "{line}");
+            assert!(
+                ["inactive", "active", "working", "done"].contains(&s),
+                "{line}"
+            );
             if s == "done" && v["node"].as_str().unwrap().starts_with("(PLACE") {
                 done_leaves.insert((v["agent"].to_string(), v["path"].to_string()));
             }
         } else {
-            assert!(v["event"].is_string(), "non-state lines carry `event`: {line}");
+            assert!(
+                v["event"].is_string(),
+                "non-state lines carry `event`: {line}"
+            );
         }
     }
     assert!(states > 10);
@@ -66,7 +81,10 @@ fn malformed_trees_are_refused_with_their_place() {
     assert!(!out.status.success());
     assert!(out.stdout.is_empty());
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("line 1") && err.contains("never closed"), "{err}");
+    assert!(
+        err.contains("line 1") && err.contains("never closed"),
+        "{err}"
+    );
     let out = grove(&["run", "--task", "(PLACE cup)", "--robots", "0"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--robots 0"));
@@ -81,5 +99,8 @@ fn show_prints_text_and_dot() {
         "THEN []\n  (PLACE cup) [0]\n  AND [1]\n    (PLACE sugar) [1, 0]\n    (PLACE tea) [1, 1]\n"
     );
     let dot = String::from_utf8(grove(&["show", tree, "--dot"]).stdout).unwrap();
-    assert!(dot.starts_with("digraph task {") && dot.contains("n0 -> n1;"), "{dot}");
+    assert!(
+        dot.starts_with("digraph task {") && dot.contains("n0 -> n1;"),
+        "{dot}"
+    );
 }
