@@ -34,6 +34,8 @@ enum Command {
     Tasks(commands::tasks::Args),
     /// Learn a task tree from good and bad demonstrations.
     Learn(commands::learn::Args),
+    /// Run a task many times in random worlds and count the order objects were grabbed in.
+    Trials(commands::trials::Args),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Teach(args) => commands::teach::run(args),
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),
+        Command::Trials(args) => commands::trials::run(args),
     };
     match result {
         Ok(code) => code,

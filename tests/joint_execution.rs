@@ -1,8 +1,15 @@
 //! Property test: random trees, worlds, team sizes and message delays, judged by the
 //! independent checker (`grove_framework::verify`), which knows nothing of the executor.
+//!
+//! Trees mix THEN, AND, OR and WHILE: a WHILE is `(HOLD oX)` and an action subtree, in either
+//! order, nested anywhere. WHILEs nested `d` deep need `d + 1` agents (holds under way form one
+//! chain of nested WHILEs, see the runtime's hold admission); a team too small is refused by
+//! `Team::check` before anything starts, which the test checks too, then runs the tree with
+//! enough agents. Independent WHILEs with few agents (the AND-of-two-WHILEs deadlock) are
+//! among the shapes generated.
 
 use grove_agents::{robots_from_arg, Metric, Setup};
-use grove_framework::runtime::{block_on_virtual, Delays};
+use grove_framework::runtime::{block_on_virtual, Delays, RunError};
 use grove_framework::task::{GoalKind, Leaf, Node, Tree};
 use grove_framework::verify;
 use proptest::prelude::*;
@@ -11,8 +18,15 @@ use std::time::Duration;
 /// The shape of a tree; objects are named afterwards so that each appears once.
 #[derive(Clone, Debug)]
 enum Shape {
-    Leaf { target: bool },
+    Leaf {
+        target: bool,
+    },
     Goal(u8, Vec<Shape>),
+    /// `(WHILE (HOLD oX) action)`, or with the hold written second.
+    While {
+        hold_first: bool,
+        action: Box<Shape>,
+    },
 }
 
 fn shape() -> impl Strategy<Value = Shape> {
@@ -21,7 +35,14 @@ fn shape() -> impl Strategy<Value = Shape> {
         1 => Just(Shape::Leaf { target: true }),
     ];
     leaf.prop_recursive(4, 20, 4, |inner| {
-        (0u8..3, prop::collection::vec(inner, 2..=4)).prop_map(|(k, c)| Shape::Goal(k, c))
+        prop_oneof![
+            3 => (0u8..3, prop::collection::vec(inner.clone(), 2..=4))
+                .prop_map(|(k, c)| Shape::Goal(k, c)),
+            1 => (any::<bool>(), inner).prop_map(|(hold_first, a)| Shape::While {
+                hold_first,
+                action: Box::new(a),
+            }),
+        ]
     })
 }
 
@@ -29,6 +50,24 @@ fn leaves(s: &Shape) -> usize {
     match s {
         Shape::Leaf { .. } => 1,
         Shape::Goal(_, c) => c.iter().map(leaves).sum(),
+        Shape::While { action, .. } => 1 + leaves(action),
+    }
+}
+
+/// How deeply WHILEs nest (a WHILE in another's action counts one more).
+fn depth(s: &Shape) -> usize {
+    match s {
+        Shape::Leaf { .. } => 0,
+        Shape::Goal(_, c) => c.iter().map(depth).max().unwrap_or(0),
+        Shape::While { action, .. } => 1 + depth(action),
+    }
+}
+
+/// The least team that can carry a shape out: one agent, or one per nested hold plus one.
+fn needed(s: &Shape) -> usize {
+    match depth(s) {
+        0 => 1,
+        d => d + 1,
     }
 }
 
@@ -38,7 +77,12 @@ fn build(s: &Shape, next: &mut usize) -> Node {
             let i = *next;
             *next += 1;
             if *target {
-                Node::Leaf(Leaf::placed("PLACE", format!("o{i}"), format!("t{i}"), "next+to"))
+                Node::Leaf(Leaf::placed(
+                    "PLACE",
+                    format!("o{i}"),
+                    format!("t{i}"),
+                    "next+to",
+                ))
             } else {
                 Node::Leaf(Leaf::new("PLACE", format!("o{i}")))
             }
@@ -46,6 +90,18 @@ fn build(s: &Shape, next: &mut usize) -> Node {
         Shape::Goal(k, children) => {
             let kind = [GoalKind::Then, GoalKind::And, GoalKind::Or][*k as usize].clone();
             Node::goal(kind, children.iter().map(|c| build(c, next)).collect())
+        }
+        Shape::While { hold_first, action } => {
+            let i = *next;
+            *next += 1;
+            let hold = Node::Leaf(Leaf::new("HOLD", format!("o{i}")));
+            let action = build(action, next);
+            let children = if *hold_first {
+                vec![hold, action]
+            } else {
+                vec![action, hold]
+            };
+            Node::goal(GoalKind::While, children)
         }
     }
 }
@@ -62,12 +118,27 @@ proptest! {
 
     #[test]
     fn joint_execution_keeps_every_constraint(
-        shape in shape().prop_filter("at most 20 leaves", |s| leaves(s) <= 20),
-        agents in 1usize..=5,
+        shape in shape().prop_filter("at most 20 leaves, at most 5 agents needed", |s| {
+            leaves(s) <= 20 && needed(s) <= 5
+        }),
+        asked in 1usize..=5,
         seed in any::<u64>(),
         max_delay_ms in prop_oneof![Just(0u64), 1u64..300],
     ) {
         let tree = Tree::new(build(&shape, &mut 0));
+        if asked < needed(&shape) {
+            // Too few agents for its WHILEs: refused before it starts, with a WHILE error.
+            let robots = robots_from_arg(&asked.to_string()).unwrap();
+            let setup = Setup::generated(tree.clone(), &robots, seed, Metric::Grasp)
+                .map_err(|e| TestCaseError::fail(format!("setup: {e}")))?;
+            let refused = block_on_virtual(setup.run(|team| team)).unwrap();
+            prop_assert!(
+                matches!(refused, Err(RunError::While { .. })),
+                "{tree} with {asked} agents must be refused, got {:?}",
+                refused.map(|(r, _)| r.completed)
+            );
+        }
+        let agents = asked.max(needed(&shape));
         let robots = robots_from_arg(&agents.to_string()).unwrap();
         let setup = Setup::generated(tree.clone(), &robots, seed, Metric::Grasp)
             .map_err(|e| TestCaseError::fail(format!("setup: {e}")))?;
@@ -98,19 +169,35 @@ fn the_checker_catches_a_leaf_done_twice_in_a_real_trace() {
         .iter()
         .filter(|e| {
             e.path.0 == [0]
-                && matches!(e.kind, EventKind::State { state: NodeState::Working, .. })
+                && matches!(
+                    e.kind,
+                    EventKind::State {
+                        state: NodeState::Working,
+                        ..
+                    }
+                )
         })
         .cloned()
         .collect();
     let doer = copies[0].agent.clone();
-    let other = robots.iter().filter_map(|r| r.name.clone()).find(|n| *n != doer).unwrap();
+    let other = robots
+        .iter()
+        .filter_map(|r| r.name.clone())
+        .find(|n| *n != doer)
+        .unwrap();
     let at = trace
         .events
         .iter()
         .position(|e| {
             e.path.0 == [0]
                 && e.agent == other
-                && matches!(e.kind, EventKind::State { state: NodeState::Done, .. })
+                && matches!(
+                    e.kind,
+                    EventKind::State {
+                        state: NodeState::Done,
+                        ..
+                    }
+                )
         })
         .unwrap();
     let mut fake = copies[0].clone();

@@ -2,7 +2,8 @@
 //!
 //! Simulated robots in an embedded tabletop world: the [`world`] (objects and robots, physics
 //! only), each robot's [`body`] (the framework's `Body` interface), capability [`profile`]s,
-//! geometric [`grasp`] scoring, and [`scenario`]s that put a task, a team and a table together.
+//! geometric [`grasp`] scoring, [`scenario`]s that put a task, a team and a table together, and
+//! [`trials`] that run one task many times and count the order objects were grabbed in.
 #![warn(missing_docs)]
 
 pub mod body;
@@ -10,6 +11,7 @@ pub mod grasp;
 pub mod profile;
 pub mod scenario;
 pub mod shape;
+pub mod trials;
 pub mod world;
 
 pub use body::SimBody;

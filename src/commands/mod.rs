@@ -8,6 +8,7 @@ pub mod run;
 pub mod show;
 pub mod tasks;
 pub mod teach;
+pub mod trials;
 
 use anyhow::Context;
 use grove_framework::task::{self, TaskFile, Tree};
