@@ -27,7 +27,7 @@ pub enum Method {
 pub enum FitnessArg {
     /// Equations 9.1-9.3 as written.
     Written,
-    /// Good demonstrations that a rule does not fit count as bad ones.
+    /// Good demonstrations that a rule rejects count as bad ones.
     Corrected,
 }
 

@@ -174,7 +174,10 @@ impl Demonstrations {
         for (kind, list) in [(DemoKind::Good, &self.good), (DemoKind::Bad, &self.bad)] {
             for (i, demo) in list.iter().enumerate() {
                 if demo.is_empty() {
-                    return Err(LearnError::EmptyDemonstration { kind, number: i + 1 });
+                    return Err(LearnError::EmptyDemonstration {
+                        kind,
+                        number: i + 1,
+                    });
                 }
                 let mut seen = std::collections::HashSet::new();
                 for &object in demo {
@@ -260,6 +263,10 @@ mod tests {
             .unwrap_err();
         assert!(e.to_string().contains("not a word"), "{e}");
         let d = Demonstrations::new(vec![vec![0, 1, 0]], vec![]);
-        assert!(d.check().unwrap_err().to_string().contains("more than once"));
+        assert!(d
+            .check()
+            .unwrap_err()
+            .to_string()
+            .contains("more than once"));
     }
 }

@@ -38,13 +38,19 @@
 //! and rejects every bad demonstration:
 //!
 //! 1. the `OR` of the co-occurrence components (forced, see above);
-//! 2. `THEN` cuts, the finest (smallest first part) first — `THEN` allows one order between
-//!    its sides, the fewest possible;
-//! 3. `AND` splits: first the split into the components of the *consistent-order* graph
+//! 2. otherwise, first the splits that add the fewest *new object sets*: the children of THEN
+//!    and AND combine their choices freely, so a split between objects whose choices go
+//!    together (the goods place `0 1` or `2 3`, never `0 3`) would accept combinations no good
+//!    demonstration has;
+//! 3. among those, `THEN` cuts before `AND` splits (`THEN` allows one order between its sides,
+//!    the fewest possible), the finest cut (smallest first part) first;
+//! 4. then `AND` splits: first the split into the components of the *consistent-order* graph
 //!    (objects joined when some good has both and every good having both has them in the same
 //!    order), so that no pair the goods always order alike is interleaved; then every other
 //!    split, cutting the fewest consistently ordered pairs first, then the one with the fewest
-//!    interleavings (`C(|A|, |X|)`), then by object ids.
+//!    interleavings (`C(|A|, |X|)`), then by object ids. (When a THEN cut or the first AND
+//!    split adds no object set, the other AND splits are listed only if the search comes back
+//!    to this node.)
 //!
 //! When the goods' common order is series-parallel (for instance when every ordering of the
 //! ground truth is demonstrated) the first choice at every node is the unique smallest tree
@@ -68,6 +74,9 @@ use super::language::Op;
 use super::LearnError;
 use crate::task::{Leaf, Node, Tree};
 use std::collections::HashSet;
+
+/// A subproblem: objects, the root kind it may not have, the bad demonstrations to catch.
+type Key = (Mask, Option<Op>, Vec<usize>);
 
 type Mask = u64;
 
@@ -251,7 +260,12 @@ fn letters(mask: Mask) -> impl Iterator<Item = u8> {
 fn project(goods: &[Vec<u8>], mask: Mask) -> Vec<Vec<u8>> {
     let mut out: Vec<Vec<u8>> = goods
         .iter()
-        .map(|g| g.iter().copied().filter(|&l| mask & (1u64 << l) != 0).collect())
+        .map(|g| {
+            g.iter()
+                .copied()
+                .filter(|&l| mask & (1u64 << l) != 0)
+                .collect()
+        })
         .filter(|g: &Vec<u8>| !g.is_empty())
         .collect();
     out.sort();
@@ -281,7 +295,9 @@ impl Sub {
     fn to_node(&self, ids: &[u32]) -> Node {
         match self {
             Sub::Leaf(l) => Node::Leaf(Leaf::bare(ids[*l as usize].to_string())),
-            Sub::Goal(op, kids) => Node::goal(op.kind(), kids.iter().map(|k| k.to_node(ids)).collect()),
+            Sub::Goal(op, kids) => {
+                Node::goal(op.kind(), kids.iter().map(|k| k.to_node(ids)).collect())
+            }
         }
     }
 
@@ -336,6 +352,8 @@ struct Search<'b> {
     budget: u64,
     /// Set when a candidate was skipped (budget, or too many objects to list every split).
     incomplete: bool,
+    /// Subproblems searched to the end without a single tree.
+    failed: HashSet<Key>,
 }
 
 /// The objects of one child, its goods, and the bad demonstrations it alone can catch.
@@ -352,12 +370,13 @@ impl<'b> Search<'b> {
             steps: 0,
             budget,
             incomplete: false,
+            failed: HashSet::new(),
         }
     }
 
     fn first(&mut self, a: Mask, goods: &[Vec<u8>], must: &[usize]) -> Option<Sub> {
         let mut found = None;
-        self.each(a, goods, must, &mut |_, sub| {
+        self.each(a, None, goods, must, &mut |_, sub| {
             found = Some(sub);
             Flow::Stop
         });
@@ -375,10 +394,39 @@ impl<'b> Search<'b> {
     }
 
     /// Calls `f` with every subtree over `a` that accepts `goods` and catches the bad
-    /// demonstrations `must`, most specific first, until `f` says stop.
+    /// demonstrations `must`, most specific first, until `f` says stop. `forbid`: a root kind
+    /// left out because the caller's split already covers it (the first child of a THEN is
+    /// not a THEN, the first child of an AND not an AND: the same trees come by a smaller
+    /// split). Subproblems that yield nothing are remembered.
     fn each(
         &mut self,
         a: Mask,
+        forbid: Option<Op>,
+        goods: &[Vec<u8>],
+        must: &[usize],
+        f: &mut dyn FnMut(&mut Self, Sub) -> Flow,
+    ) -> Flow {
+        let mut key_must = must.to_vec();
+        key_must.sort_unstable();
+        let key: Key = (a, forbid, key_must);
+        if self.failed.contains(&key) {
+            return Flow::Go;
+        }
+        let mut produced = false;
+        let flow = self.each_uncached(a, forbid, goods, must, &mut |s, sub| {
+            produced = true;
+            f(s, sub)
+        });
+        if flow == Flow::Go && !produced {
+            self.failed.insert(key);
+        }
+        flow
+    }
+
+    fn each_uncached(
+        &mut self,
+        a: Mask,
+        forbid: Option<Op>,
         goods: &[Vec<u8>],
         must: &[usize],
         f: &mut dyn FnMut(&mut Self, Sub) -> Flow,
@@ -396,36 +444,75 @@ impl<'b> Search<'b> {
         if components.len() > 1 {
             return self.or_of(&components, goods, must, f);
         }
-        for x in then_cuts(a, goods) {
-            if !self.tick(1) {
-                return Flow::Stop;
-            }
-            if self.split(Op::Then, a, x, goods, must, f) == Flow::Stop {
-                return Flow::Stop;
-            }
-        }
+        // Candidates keyed by (new object sets, THEN before AND, rank within the kind).
+        let mut eager: Vec<(u64, u8, usize, Op, Mask)> = then_cuts(a, goods)
+            .into_iter()
+            .enumerate()
+            .map(|(i, x)| (new_sets(goods, x, a & !x), 0, i, Op::Then, x))
+            .collect();
         let (first, k_graph) = and_first_split(a, goods);
         if let Some(x) = first {
-            if self.split(Op::And, a, x, goods, must, f) == Flow::Stop {
+            eager.push((new_sets(goods, x, a & !x), 1, 0, Op::And, x));
+        }
+        eager.sort_unstable_by_key(|c| (c.0, c.1, c.2));
+        let lazy = eager.first().is_some_and(|c| c.0 == 0);
+        let mut candidates = eager;
+        if !lazy && forbid != Some(Op::And) {
+            // The best so far adds object sets: every AND split competes on that count now.
+            if !self.and_splits_into(a, goods, first, &k_graph, &mut candidates) {
+                return Flow::Stop;
+            }
+            candidates.sort_unstable_by_key(|c| (c.0, c.1, c.2));
+        }
+        for &(_, _, _, op, x) in &candidates {
+            if Some(op) == forbid {
+                continue;
+            }
+            if !self.tick(1) || self.split(op, a, x, goods, must, f) == Flow::Stop {
                 return Flow::Stop;
             }
         }
-        let (rest, complete) = and_other_splits(a, goods, first, &k_graph);
+        if lazy && forbid != Some(Op::And) {
+            let mut rest = Vec::new();
+            if !self.and_splits_into(a, goods, first, &k_graph, &mut rest) {
+                return Flow::Stop;
+            }
+            rest.sort_unstable_by_key(|c| (c.0, c.1, c.2));
+            for &(_, _, _, op, x) in &rest {
+                if Some(op) == forbid {
+                    break;
+                }
+                if !self.tick(1) || self.split(op, a, x, goods, must, f) == Flow::Stop {
+                    return Flow::Stop;
+                }
+            }
+        }
+        Flow::Go
+    }
+
+    /// Appends the AND splits other than `first`, keyed like the others; false when the
+    /// budget ran out.
+    fn and_splits_into(
+        &mut self,
+        a: Mask,
+        goods: &[Vec<u8>],
+        first: Option<Mask>,
+        k_graph: &[Mask; 64],
+        out: &mut Vec<(u64, u8, usize, Op, Mask)>,
+    ) -> bool {
+        let (rest, complete) = and_other_splits(a, goods, first, k_graph);
         if !complete {
             self.incomplete = true;
         }
         if !self.tick(rest.len() as u64) {
-            return Flow::Stop;
+            return false;
         }
-        for x in rest {
-            if !self.tick(1) {
-                return Flow::Stop;
-            }
-            if self.split(Op::And, a, x, goods, must, f) == Flow::Stop {
-                return Flow::Stop;
-            }
-        }
-        Flow::Go
+        out.extend(
+            rest.into_iter()
+                .enumerate()
+                .map(|(i, x)| (new_sets(goods, x, a & !x), 2, i, Op::And, x)),
+        );
+        true
     }
 
     /// The forced OR over co-occurrence components.
@@ -475,7 +562,7 @@ impl<'b> Search<'b> {
         let Some(part) = parts.get(chosen.len()) else {
             return f(self, Sub::Goal(Op::Or, chosen.clone()));
         };
-        self.each(part.mask, &part.goods, &part.must, &mut |s, sub| {
+        self.each(part.mask, None, &part.goods, &part.must, &mut |s, sub| {
             chosen.push(sub);
             let flow = s.product(parts, chosen, f);
             chosen.pop();
@@ -499,7 +586,7 @@ impl<'b> Search<'b> {
         let mut either = Vec::new();
         for &b in must {
             let bad = &self.bads[b];
-            if op == Op::Then && reversed_across(bad, x) {
+            if op == Op::Then && reversed_across(bad, x, y) {
                 continue;
             }
             let in_x = bad.iter().filter(|&&l| x & (1u64 << l) != 0).count();
@@ -516,33 +603,55 @@ impl<'b> Search<'b> {
         if !antichain(&goods_x) || !antichain(&goods_y) {
             return Flow::Go;
         }
-        self.each(x, &goods_x, &must_x, &mut |s, tx| {
+        self.each(x, Some(op), &goods_x, &must_x, &mut |s, tx| {
             let mut must_y = must_y.clone();
             for &b in &either {
                 if !tx.rejects(&s.bads[b]) {
                     must_y.push(b);
                 }
             }
-            s.each(y, &goods_y, &must_y, &mut |s2, ty| {
+            s.each(y, None, &goods_y, &must_y, &mut |s2, ty| {
                 f(s2, Sub::join(op, tx.clone(), ty))
             })
         })
     }
 }
 
-/// Whether the bad demonstration has an object of the rest before an object of `x`.
-fn reversed_across(bad: &[u8], x: Mask) -> bool {
-    let mut seen_rest = false;
+/// Whether the bad demonstration has an object of `y` before an object of `x`.
+fn reversed_across(bad: &[u8], x: Mask, y: Mask) -> bool {
+    let mut seen_y = false;
     for &l in bad {
         if x & (1u64 << l) != 0 {
-            if seen_rest {
+            if seen_y {
                 return true;
             }
-        } else {
-            seen_rest = true;
+        } else if y & (1u64 << l) != 0 {
+            seen_y = true;
         }
     }
     false
+}
+
+/// How many object sets a split adds that no good demonstration has: the children's sets
+/// combine freely under THEN and AND, so a split that separates objects whose choices go
+/// together (`0 1` or `2 3`, never `0 3`) allows new combinations.
+fn new_sets(goods: &[Vec<u8>], x: Mask, y: Mask) -> u64 {
+    let mut fx: Vec<Mask> = Vec::new();
+    let mut fy: Vec<Mask> = Vec::new();
+    let mut pairs: Vec<(Mask, Mask)> = Vec::new();
+    for g in goods {
+        let m = mask_of(g);
+        fx.push(m & x);
+        fy.push(m & y);
+        pairs.push((m & x, m & y));
+    }
+    for v in [&mut fx, &mut fy] {
+        v.sort_unstable();
+        v.dedup();
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    (fx.len() as u64 * fy.len() as u64).saturating_sub(pairs.len() as u64)
 }
 
 /// No object set of one good strictly inside another's.
@@ -669,7 +778,11 @@ fn and_first_split(a: Mask, goods: &[Vec<u8>]) -> (Option<Mask>, [Mask; 64]) {
         }
         parts.push(m);
     }
-    let cooccur = |p: Mask, q: Mask| goods.iter().any(|g| mask_of(g) & p != 0 && mask_of(g) & q != 0);
+    let cooccur = |p: Mask, q: Mask| {
+        goods
+            .iter()
+            .any(|g| mask_of(g) & p != 0 && mask_of(g) & q != 0)
+    };
     loop {
         if parts.len() < 2 {
             return (None, k);
@@ -686,7 +799,9 @@ fn and_first_split(a: Mask, goods: &[Vec<u8>]) -> (Option<Mask>, [Mask; 64]) {
         // placed with p's), or with all of them.
         let alternatives: Vec<usize> = (0..parts.len())
             .filter(|&j| parts[j] & g != 0)
-            .filter(|&j| letters(parts[j]).any(|z| letters(p).any(|q| !cooccur(1u64 << z, 1u64 << q))))
+            .filter(|&j| {
+                letters(parts[j]).any(|z| letters(p).any(|q| !cooccur(1u64 << z, 1u64 << q)))
+            })
             .collect();
         let chosen: Vec<usize> = if alternatives.is_empty() {
             (0..parts.len()).filter(|&j| parts[j] & g != 0).collect()
@@ -789,7 +904,13 @@ mod tests {
                 &[4, 6, 5, 0, 1, 3],
                 &[4, 6, 5, 0, 1, 2],
             ],
-            &[&[1, 0], &[5, 4, 6], &[6, 4, 5], &[3, 2, 1, 0], &[2, 3, 1, 0]],
+            &[
+                &[1, 0],
+                &[5, 4, 6],
+                &[6, 4, 5],
+                &[3, 2, 1, 0],
+                &[2, 3, 1, 0],
+            ],
         )
         .unwrap();
         let truth = parse("(AND (THEN 0 1 (OR 2 3)) (THEN 4 (AND 5 6)))").unwrap();
@@ -823,7 +944,11 @@ mod tests {
             let w: Vec<String> = g.iter().map(u32::to_string).collect();
             assert!(l.accepts(&w), "{} rejects {g:?}", strict.tree);
         }
-        assert!(Language::of(&free.tree).unwrap().fits_partial(&words), "{}", free.tree);
+        assert!(
+            Language::of(&free.tree).unwrap().fits_partial(&words),
+            "{}",
+            free.tree
+        );
     }
 
     #[test]

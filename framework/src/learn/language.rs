@@ -138,7 +138,9 @@ impl Language {
 
     /// How many complete executions the tree has (saturating at `u128::MAX`).
     pub fn size(&self) -> u128 {
-        counts(&self.root).iter().fold(0u128, |a, &c| a.saturating_add(c))
+        counts(&self.root)
+            .iter()
+            .fold(0u128, |a, &c| a.saturating_add(c))
     }
 }
 
@@ -216,8 +218,8 @@ fn see(node: &Compiled, pos: &[usize], complete: bool) -> Seen {
                     } else {
                         present.iter().all(|s| s.ok)
                     };
-                    let ordered = *op == Op::And
-                        || present.windows(2).all(|w| w[0].last < w[1].first);
+                    let ordered =
+                        *op == Op::And || present.windows(2).all(|w| w[0].last < w[1].first);
                     children_ok && ordered
                 }
             };
@@ -412,7 +414,10 @@ mod tests {
         let a = parse("(THEN 0 (THEN 1 (OR 3 2)) (AND 6 5))").unwrap();
         let b = parse("(THEN (THEN 0 1) (OR 2 3) (AND 5 6))").unwrap();
         assert!(equivalent(&a, &b));
-        assert_eq!(canonical(&a.root).to_string(), "(THEN 0 1 (OR 2 3) (AND 5 6))");
+        assert_eq!(
+            canonical(&a.root).to_string(),
+            "(THEN 0 1 (OR 2 3) (AND 5 6))"
+        );
         let c = parse("(THEN 0 1 (OR 2 3) (THEN 5 6))").unwrap();
         assert!(!equivalent(&a, &c));
         let d = parse("(AND 10 (AND 2 9))").unwrap();

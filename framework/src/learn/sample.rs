@@ -50,7 +50,13 @@ pub fn figure_9_2() -> Experiment {
             &[4, 6, 5, 0, 1, 3],
             &[4, 6, 5, 0, 1, 2],
         ],
-        &[&[1, 0], &[5, 4, 6], &[6, 4, 5], &[3, 2, 1, 0], &[2, 3, 1, 0]],
+        &[
+            &[1, 0],
+            &[5, 4, 6],
+            &[6, 4, 5],
+            &[3, 2, 1, 0],
+            &[2, 3, 1, 0],
+        ],
         "(AND (THEN 0 1 (OR 2 3)) (THEN 4 (AND 5 6)))",
     )
 }
@@ -169,7 +175,9 @@ fn executions(node: &Node, limit: usize) -> Option<Vec<Vec<u32>>> {
                             for y in &c {
                                 match goal.kind {
                                     crate::task::GoalKind::Or => {}
-                                    crate::task::GoalKind::Then => out.push([&x[..], &y[..]].concat()),
+                                    crate::task::GoalKind::Then => {
+                                        out.push([&x[..], &y[..]].concat())
+                                    }
                                     _ => shuffles(x, y, &mut Vec::new(), &mut out, limit)?,
                                 }
                                 if out.len() > limit {
@@ -250,7 +258,12 @@ pub fn violations(rng: &mut impl Rng, tree: &Tree, count: usize) -> Vec<Vec<u32>
 
 /// Demonstrations of a ground truth: `goods` random executions (distinct) and `bads`
 /// violations.
-pub fn demonstrations(rng: &mut impl Rng, truth: &Tree, goods: usize, bads: usize) -> Demonstrations {
+pub fn demonstrations(
+    rng: &mut impl Rng,
+    truth: &Tree,
+    goods: usize,
+    bads: usize,
+) -> Demonstrations {
     let mut good: Vec<Vec<u32>> = Vec::new();
     for _ in 0..goods * 4 {
         if good.len() >= goods {

@@ -12,10 +12,17 @@
 //!   that one fits (our reading of "appear" for sub-rules).
 //! - an object fits when it appears.
 //!
+//! A bad demonstration counts against a rule only when the rule covers all of its objects
+//! (our reading: a rule over some objects cannot say whether an order of others happens). This
+//! is needed to reproduce figure 9.3 at all: its ground truth's sub-rules `(AND 0 1)` and
+//! `(THEN 2 3)` both fit the bad demonstration `(2, 1, 0, 3)` restricted to their objects, so
+//! counted against them they would score at most `THRESH` and never enter the dictionary.
+//!
 //! Fitness (equation 9.1): `count_good * multiplier - count_bad * multiplier`, where
 //! `count_good` / `count_bad` count the good / bad demonstrations the rule fits. The corrected
-//! variant also counts as bad every good demonstration the rule does not fit:
-//! `(count_good - (goods - count_good) - count_bad) * multiplier`.
+//! variant also counts as bad every good demonstration the rule *rejects* (the demonstration
+//! has some of the rule's objects, and the rule does not fit it):
+//! `(count_good - rejected_good - count_bad) * multiplier`.
 
 use super::dictionary::{Dictionary, Entry, Rule};
 use crate::learn::language::Op;
@@ -26,22 +33,26 @@ pub enum Fitness {
     /// Equations 9.1–9.3 exactly as written.
     #[default]
     AsWritten,
-    /// As written, but a good demonstration that a rule does not fit counts as a bad one.
+    /// As written, but a good demonstration that a rule rejects (it has some of the rule's
+    /// objects and the rule does not fit it) counts as a bad one.
     Corrected,
 }
 
 /// A demonstration prepared for the assist functions: position of each object, or MAX.
 pub(crate) struct Prepared {
     pos: [usize; 64],
+    objects: u64,
 }
 
 impl Prepared {
     pub fn new(demo: &[u8]) -> Prepared {
         let mut pos = [usize::MAX; 64];
+        let mut objects = 0;
         for (i, &o) in demo.iter().enumerate() {
             pos[o as usize] = i;
+            objects |= 1u64 << o;
         }
-        Prepared { pos }
+        Prepared { pos, objects }
     }
 }
 
@@ -105,10 +116,18 @@ pub(crate) fn score(
     bad: &[Prepared],
     variant: Fitness,
 ) -> i128 {
-    let count_good = good.iter().filter(|d| fits(dict, rule, d)).count() as i128;
-    let mut count_bad = bad.iter().filter(|d| fits(dict, rule, d)).count() as i128;
+    let seen: Vec<Seen> = good.iter().map(|d| see_rule(dict, rule, d)).collect();
+    let count_good = seen.iter().filter(|s| s.fits).count() as i128;
+    let covered = dict.objects_of_rule(rule).unwrap_or(0);
+    let mut count_bad = bad
+        .iter()
+        .filter(|d| d.objects & !covered == 0 && fits(dict, rule, d))
+        .count() as i128;
     if variant == Fitness::Corrected {
-        count_bad += good.len() as i128 - count_good;
+        // A good demonstration the rule rejects: it has some of the rule's objects, and the
+        // rule does not fit it. (One without any of them says nothing about the rule: under an
+        // OR root, each good demonstration lacks the other branch's objects.)
+        count_bad += seen.iter().filter(|s| s.present && !s.fits).count() as i128;
     }
     let multiplier = dict.multiplier_of_rule(rule);
     count_good.saturating_mul(multiplier) - count_bad.saturating_mul(multiplier)

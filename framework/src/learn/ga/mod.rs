@@ -15,7 +15,7 @@
 //!
 //! Where the text is open, the choices are written where they are made: the base multiplier
 //! of an object is 1 ([`dictionary`]); the assist functions' reading of "occur before" and
-//! "appear" for sub-rules ([`fitness`]); roulette weights shifted above zero, the 2:1:1
+//! "appear" for sub-rules ([`fitness`]); DEAP's roulette on fitness that may be negative, the 2:1:1
 //! constraint draw of the mutation, uniform constraints for new individuals ([`operators`]);
 //! and, below, that crossover and mutation apply to all of the next population (DEAP's
 //! `varAnd`), that a population keeps exactly `k` individuals (700 + 150 + 150), that a rule
@@ -254,7 +254,11 @@ mod tests {
     #[test]
     fn fitness_follows_equations_9_1_to_9_3() {
         let demos = figure_9_3();
-        let good: Vec<Prepared> = demos.good.iter().map(|g| Prepared::new(&as_u8(g))).collect();
+        let good: Vec<Prepared> = demos
+            .good
+            .iter()
+            .map(|g| Prepared::new(&as_u8(g)))
+            .collect();
         let bad: Vec<Prepared> = demos.bad.iter().map(|b| Prepared::new(&as_u8(b))).collect();
         let mut dict = Dictionary::new(4);
         use crate::learn::language::Op;
@@ -264,9 +268,16 @@ mod tests {
             right: 1,
         };
         // Fits (0, 1) only; multiplier (1 + 1) * 4.
-        assert_eq!(fitness::score(&dict, &then01, &good, &bad, Fitness::AsWritten), 8);
-        // Corrected: the two goods it does not fit count as bad: (1 - 2) * 8.
-        assert_eq!(fitness::score(&dict, &then01, &good, &bad, Fitness::Corrected), -8);
+        assert_eq!(
+            fitness::score(&dict, &then01, &good, &bad, Fitness::AsWritten),
+            8
+        );
+        // Corrected: (1, 0) has its objects and does not fit, so it counts as bad; (2, 3)
+        // has none of them and counts as nothing: (1 - 1) * 8.
+        assert_eq!(
+            fitness::score(&dict, &then01, &good, &bad, Fitness::Corrected),
+            0
+        );
         let and01 = Rule {
             left: 0,
             op: Op::And,
@@ -285,13 +296,19 @@ mod tests {
             right: 5,
         };
         // Fits all three goods; the bad (2, 1, 0, 3) has both sides. Multiplier (2 + 8) * 1.
-        assert_eq!(fitness::score(&dict, &or, &good, &bad, Fitness::AsWritten), 30);
+        assert_eq!(
+            fitness::score(&dict, &or, &good, &bad, Fitness::AsWritten),
+            30
+        );
         let dup = Rule {
             left: 4,
             op: Op::And,
             right: 0,
         };
-        assert_eq!(fitness::score(&dict, &dup, &good, &bad, Fitness::AsWritten), 0);
+        assert_eq!(
+            fitness::score(&dict, &dup, &good, &bad, Fitness::AsWritten),
+            0
+        );
         assert_eq!(
             dict.decode(&or, &[0, 1, 2, 3]).to_string(),
             "(OR (AND 0 1) (THEN 2 3))"

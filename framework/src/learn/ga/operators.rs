@@ -41,32 +41,37 @@ pub(crate) fn new_individual(rng: &mut ChaCha8Rng, numbers: usize) -> Rule {
     }
 }
 
-/// Roulette selection of `k` individuals (DEAP's `selRoulette`, line 11). DEAP's roulette is
-/// undefined for fitness below zero, and equation 9.1 goes negative; we draw with weights
-/// `fitness - min + 1`, so the order of fitness is kept and every individual can be drawn.
+/// Roulette selection of `k` individuals (line 11), as DEAP's `selRoulette` does it: the
+/// individuals sorted by fitness, best first; for each draw `u` uniform in `[0, sum of
+/// fitness)`, the first individual at which the running sum of fitness exceeds `u`. DEAP
+/// assumes fitness above zero; equation 9.1 goes negative, and then DEAP's loop can fall
+/// through without choosing anyone: we take the best individual there (DEAP would return a
+/// smaller population). With negative fitness in the population this favours the top of the
+/// ranking strongly, which is also how "select top 70%" reads.
 pub(crate) fn roulette(
     rng: &mut ChaCha8Rng,
     population: &[(Rule, i128)],
     k: usize,
 ) -> Vec<(Rule, i128)> {
-    let Some(min) = population.iter().map(|p| p.1).min() else {
+    let mut sorted: Vec<(Rule, i128)> = population.to_vec();
+    sorted.sort_by(|a, b| b.1.cmp(&a.1));
+    let Some(&best) = sorted.first() else {
         return Vec::new();
     };
-    let weights: Vec<f64> = population.iter().map(|p| (p.1 - min + 1) as f64).collect();
-    let total: f64 = weights.iter().sum();
+    let sum: f64 = sorted.iter().map(|p| p.1 as f64).sum();
     let mut chosen = Vec::with_capacity(k);
     for _ in 0..k {
-        let u = rng.random::<f64>() * total;
+        let u = rng.random::<f64>() * sum;
         let mut acc = 0.0;
-        let mut pick = population.len() - 1;
-        for (i, w) in weights.iter().enumerate() {
-            acc += w;
+        let mut pick = best;
+        for ind in &sorted {
+            acc += ind.1 as f64;
             if acc > u {
-                pick = i;
+                pick = *ind;
                 break;
             }
         }
-        chosen.push(population[pick]);
+        chosen.push(pick);
     }
     chosen
 }
