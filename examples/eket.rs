@@ -5,7 +5,8 @@
 //! and removed afterwards. Each step is "carried out" by a runner that prints
 //! `(running TREE)`.
 
-use grove_dialogue::{parse, Conversation, DialogueHandle, Library, PrintingRunner};
+use grove_agents::{robots_from_arg, Metric, SimRunner};
+use grove_dialogue::{parse, Conversation, DialogueHandle, Library};
 use grove_framework::task;
 
 /// Table 4.3's instructions, with the cues around them.
@@ -45,8 +46,11 @@ fn main() -> anyhow::Result<()> {
 
 async fn teach(dir: &std::path::Path) -> anyhow::Result<()> {
     let (library, _) = Library::open(dir)?;
-    let conversation =
-        Conversation::new(library, PrintingRunner).with_voice(|line: &str| println!("R: {line}"));
+    let conversation = Conversation::new(
+        library,
+        SimRunner::new(robots_from_arg("2")?, 1, Metric::Grasp).narrated(),
+    )
+    .with_voice(|line: &str| println!("R: {line}"));
     let dialogue = DialogueHandle::spawn(conversation).await?;
     for line in SCRIPT {
         println!("H: {line}");

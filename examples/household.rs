@@ -2,10 +2,11 @@
 //! *tea*, then a high-level task, *tea time*, that combines them (figure 4.4).
 //!
 //! `cargo run --example household [LIBRARY_DIR]` — without a folder, a fresh temporary one is
-//! used and removed afterwards. Tasks are "carried out" by a runner that prints
-//! `(running TREE)`; the simulator's runner takes its place later.
+//! used and removed afterwards. Each taught step, and tea time once stored, is carried
+//! out at once by two simulated robots (virtual time); what they did is printed.
 
-use grove_dialogue::{Conversation, DialogueHandle, Library, PrintingRunner};
+use grove_agents::{robots_from_arg, Metric, SimRunner};
+use grove_dialogue::{Conversation, DialogueHandle, Library};
 use grove_framework::task;
 
 /// The human's lines: table 4.1 (sandwich), section 4.2 (tea), table 4.2 (tea time).
@@ -49,8 +50,11 @@ async fn teach(dir: &std::path::Path) -> anyhow::Result<()> {
     for problem in problems {
         eprintln!("skipped {problem}");
     }
-    let conversation =
-        Conversation::new(library, PrintingRunner).with_voice(|line: &str| println!("R: {line}"));
+    let conversation = Conversation::new(
+        library,
+        SimRunner::new(robots_from_arg("2")?, 1, Metric::Grasp).narrated(),
+    )
+    .with_voice(|line: &str| println!("R: {line}"));
     let dialogue = DialogueHandle::spawn(conversation).await?;
     for line in SCRIPT {
         println!("H: {line}");

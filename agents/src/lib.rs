@@ -9,11 +9,13 @@
 pub mod body;
 pub mod grasp;
 pub mod profile;
+pub mod runner;
 pub mod scenario;
 pub mod shape;
 pub mod trials;
 pub mod world;
 
 pub use body::SimBody;
+pub use runner::SimRunner;
 pub use scenario::{build_world, place_robots, robots_from_arg, sim_team, Scenario, Setup};
 pub use world::{Metric, SharedWorld, World};

@@ -8,7 +8,7 @@
 
 use super::tasks::open_library;
 use anyhow::Context;
-use grove_dialogue::{default_dir, Conversation, DialogueHandle, PrintingRunner, TaskRunner};
+use grove_dialogue::{default_dir, Conversation, DialogueHandle, TaskRunner};
 use std::io::{BufRead, BufReader, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -27,11 +27,16 @@ pub struct Args {
 /// The runner that carries out what is taught: each basic step at once, a high-level task after
 /// it is stored.
 ///
-/// PLUG-IN POINT for the runtime team: return the simulator's runner here (any type that
-/// implements `grove_dialogue::TaskRunner`). Until then, [`PrintingRunner`] prints
-/// `(running TREE)`.
+/// Taught steps run at once with two simulated robots, in virtual time; what they did is said
+/// on the terminal.
 fn task_runner() -> impl TaskRunner {
-    PrintingRunner
+    let robots = grove_agents::robots_from_arg("2").unwrap_or_default();
+    grove_agents::SimRunner::new(robots, 1, grove_agents::Metric::Grasp).narrated()
+}
+
+/// Prints a line; a closed standard output (`grove teach | head`) is not an error worth a panic.
+fn say(line: &str) {
+    let _ = writeln!(std::io::stdout(), "{line}");
 }
 
 /// Runs `grove teach`.
@@ -63,8 +68,8 @@ async fn converse(
     lines: Box<dyn BufRead>,
     interactive: bool,
 ) -> anyhow::Result<()> {
-    let conversation =
-        Conversation::new(library, task_runner()).with_voice(|line: &str| println!("R: {line}"));
+    let conversation = Conversation::new(library, task_runner())
+        .with_voice(|line: &str| say(&format!("R: {line}")));
     let dialogue = DialogueHandle::spawn(conversation).await?;
     let prompt = || {
         if interactive {
@@ -86,13 +91,13 @@ async fn converse(
             if trimmed.is_empty() || trimmed.starts_with('#') {
                 continue;
             }
-            println!("H: {trimmed}");
+            say(&format!("H: {trimmed}"));
         }
         dialogue.hear(trimmed).await?;
         prompt();
     }
     if interactive {
-        println!();
+        say("");
     }
     if let Some(name) = dialogue.recipe().await? {
         eprintln!(
