@@ -2,46 +2,14 @@
 //! its first attempt at every leaf, and a custom goal kind — and the checker still passes.
 
 use grove_framework::runtime::{
-    Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Delays, GoalRule,
-    GoalView, Outcome, Team,
+    Act, Behaviour, BehaviourBook, Body, BoxFuture, Delays, GoalRule, GoalView, IdealBody, Outcome,
+    Team,
 };
 use grove_framework::task::{parse_with, GoalKind, Leaf};
 use grove_framework::verify;
-use nalgebra::Point3;
 use std::collections::HashSet;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
-
-struct Everywhere(f64);
-
-impl Body for Everywhere {
-    fn capability(&self, object: &str) -> Option<Capability> {
-        let bias = object.len() as f64 * 0.01;
-        Some(Capability {
-            distance_score: (self.0 + bias).fract(),
-            grasp_score: 1.0,
-            reachable: true,
-        })
-    }
-    fn locate(&self, _: &str) -> Option<Point3<f32>> {
-        Some(Point3::origin())
-    }
-    fn destination(&self, _: &Leaf) -> Option<Point3<f32>> {
-        Some(Point3::origin())
-    }
-    fn hold_pose(&self, _: &str) -> Option<Point3<f32>> {
-        None
-    }
-    fn move_to(&self, _: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
-    fn close_gripper(&self, _: &str) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
-    fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
-}
 
 /// Fails the first attempt at each object (whoever makes it), succeeds afterwards.
 struct FlakyOnce {
@@ -108,7 +76,9 @@ async fn failures_are_retried_and_custom_kinds_obeyed() {
                 seed: agents as u64,
             });
         for i in 0..agents {
-            team = team.member(format!("r{i}"), Arc::new(Everywhere(i as f64 * 0.37)));
+            let offset = i as f64 * 0.37;
+            let body = IdealBody::new(move |o: &str| (offset + o.len() as f64 * 0.01).fract());
+            team = team.member(format!("r{i}"), Arc::new(body));
         }
         let report = team.run(&tree).await.unwrap();
         assert!(report.completed, "{agents} agents");

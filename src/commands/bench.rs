@@ -7,11 +7,9 @@
 
 use anyhow::Context;
 use grove_framework::runtime::{
-    block_on_virtual, Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability,
-    Outcome, Team,
+    block_on_virtual, Act, Behaviour, BehaviourBook, Body, BoxFuture, IdealBody, Outcome, Team,
 };
 use grove_framework::task::{GoalKind, Leaf, Node, Tree};
-use nalgebra::Point3;
 use std::process::{Command, ExitCode};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -30,48 +28,13 @@ pub struct Args {
     only: Option<String>,
 }
 
-/// A body that knows every object, at a pseudo-random fitness per agent and object.
-struct BenchBody {
-    salt: u64,
-}
-
-impl BenchBody {
-    fn fitness(&self, object: &str) -> f64 {
-        // FNV-1a: cheap, deterministic, different for each agent.
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ self.salt;
-        for b in object.bytes() {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
-        0.1 + (h % 1000) as f64 / 1000.0
+/// A pseudo-random fitness per agent and object (FNV-1a: cheap, deterministic).
+fn fitness(salt: u64, object: &str) -> f64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ salt;
+    for b in object.bytes() {
+        h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
     }
-}
-
-impl Body for BenchBody {
-    fn capability(&self, object: &str) -> Option<Capability> {
-        Some(Capability {
-            distance_score: self.fitness(object),
-            grasp_score: 1.0,
-            reachable: true,
-        })
-    }
-    fn locate(&self, _: &str) -> Option<Point3<f32>> {
-        Some(Point3::origin())
-    }
-    fn destination(&self, _: &Leaf) -> Option<Point3<f32>> {
-        Some(Point3::origin())
-    }
-    fn hold_pose(&self, _: &str) -> Option<Point3<f32>> {
-        None
-    }
-    fn move_to(&self, _: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
-    fn close_gripper(&self, _: &str) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
-    fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> {
-        Box::pin(async { Ok(()) })
-    }
+    0.1 + (h % 1000) as f64 / 1000.0
 }
 
 /// A behaviour that takes one virtual second; its potential is the body's distance score.
@@ -143,9 +106,10 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
         BehaviourBook::new(Arc::new(OneSecond)),
     );
     for a in 0..agents {
+        let salt = a as u64;
         team = team.member(
             format!("robot{}", a + 1),
-            Arc::new(BenchBody { salt: a as u64 }),
+            Arc::new(IdealBody::new(move |o: &str| fitness(salt, o))),
         );
     }
     let started = Instant::now();

@@ -35,26 +35,11 @@
 //!
 //! ```
 //! use grove_framework::runtime::{
-//!     Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome, Team,
+//!     Act, Behaviour, BehaviourBook, Body, BoxFuture, IdealBody, Outcome, Team,
 //! };
-//! use grove_framework::runtime::{ChildStatus, GoalRule, GoalView, RuleBook};
+//! use grove_framework::runtime::{GoalRule, GoalView, RuleBook};
 //! use grove_framework::task::{GoalKind, Leaf};
-//! use nalgebra::Point3;
 //! use std::sync::Arc;
-//!
-//! /// A body that is equally fit for everything and does things instantly.
-//! struct Anywhere;
-//! impl Body for Anywhere {
-//!     fn capability(&self, _: &str) -> Option<Capability> {
-//!         Some(Capability { distance_score: 1.0, grasp_score: 1.0, reachable: true })
-//!     }
-//!     fn locate(&self, _: &str) -> Option<Point3<f32>> { Some(Point3::origin()) }
-//!     fn destination(&self, _: &Leaf) -> Option<Point3<f32>> { Some(Point3::origin()) }
-//!     fn hold_pose(&self, _: &str) -> Option<Point3<f32>> { None }
-//!     fn move_to(&self, _: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
-//!     fn close_gripper(&self, _: &str) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
-//!     fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> { Box::pin(async { Ok(()) }) }
-//! }
 //!
 //! /// A behaviour that takes one virtual second.
 //! struct Tap;
@@ -77,8 +62,8 @@
 //! # tokio::runtime::Builder::new_current_thread().enable_all().start_paused(true).build().unwrap().block_on(async {
 //! let rules = RuleBook::new().with(GoalKind::And, Arc::new(All));
 //! let team = Team::new(rules, BehaviourBook::new(Arc::new(Tap)))
-//!     .member("robot1", Arc::new(Anywhere))
-//!     .member("robot2", Arc::new(Anywhere));
+//!     .member("robot1", Arc::new(IdealBody::new(|_: &str| 1.0)))
+//!     .member("robot2", Arc::new(IdealBody::new(|_: &str| 1.0)));
 //! let tree = grove_framework::parse("(AND (TAP a) (TAP b) (TAP c) (TAP d))").unwrap();
 //! let report = team.run(&tree).await.unwrap();
 //! assert!(report.completed);
@@ -89,6 +74,7 @@
 mod agent;
 mod behaviour;
 mod holds;
+mod ideal;
 mod node;
 mod protocol;
 mod record;
@@ -99,6 +85,7 @@ mod transport;
 pub use behaviour::{
     Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome,
 };
+pub use ideal::IdealBody;
 pub use node::MAX_ATTEMPTS;
 pub use protocol::{
     AgentIx, AgentMsg, ClaimVerdict, NodeMsg, Offer, PeerEnvelope, PeerMsg, PeerSnapshot,
