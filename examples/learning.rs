@@ -4,12 +4,15 @@
 //! ```text
 //! cargo run --release --example learning                         # the two figures
 //! cargo run --release --example learning -- --success-rates 100  # GA over 100 seeds
+//! cargo run --release --example learning -- --scaling            # exact learner, 7/12/20 objects
 //! ```
 
 use grove_framework::learn::{
     self, demos::as_words, sample, Fitness, GaConfig, Language, LearnError,
 };
 use grove_framework::Tree;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 
 fn main() {
@@ -20,8 +23,9 @@ fn main() {
             let seeds = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(100);
             success_rates(seeds)
         }
+        Some("--scaling") => scaling(),
         Some(other) => {
-            eprintln!("unknown argument {other}; try --success-rates [SEEDS]");
+            eprintln!("unknown argument {other}; try --success-rates [SEEDS] or --scaling");
             std::process::exit(2);
         }
     };
@@ -53,7 +57,10 @@ fn figures() -> Result<(), LearnError> {
             let outcome = learn::learn_ga(&exp.demos, &config, &mut |_| {})?;
             let took = start.elapsed();
             report(label, &outcome.tree, &exp, took);
-            println!("{:<24}fitness {}, dictionary of {}", "", outcome.fitness, outcome.dictionary);
+            println!(
+                "{:<24}fitness {}, dictionary of {}",
+                "", outcome.fitness, outcome.dictionary
+            );
         }
         println!();
     }
@@ -66,7 +73,11 @@ fn report(label: &str, tree: &Tree, exp: &sample::Experiment, took: Duration) {
     println!(
         "{label:<24}{tree}\n{:<24}{} · accepts {good}/{} good · rejects {bad}/{} bad · {:.3} ms",
         "",
-        if same { "= ground truth" } else { "≠ ground truth" },
+        if same {
+            "= ground truth"
+        } else {
+            "≠ ground truth"
+        },
         exp.demos.good.len(),
         exp.demos.bad.len(),
         took.as_secs_f64() * 1e3
@@ -130,5 +141,61 @@ fn success_rates(seeds: u64) -> Result<(), LearnError> {
         "exact learner, figure 9.2: {:.1} µs per learn",
         start.elapsed().as_secs_f64() * 1e6 / runs as f64
     );
+    Ok(())
+}
+
+/// The exact learner on random ground truths: 200 per size, 30 sampled good demonstrations
+/// and 10 bad ones each; then with every execution as good (when there are at most 5000).
+fn scaling() -> Result<(), LearnError> {
+    for objects in [7u32, 12, 20] {
+        let mut times = Vec::new();
+        let mut consistent = 0;
+        let mut steps = 0u64;
+        let trials = 200u64;
+        for seed in 0..trials {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let truth = sample::random_tree(&mut rng, objects);
+            let demos = sample::demonstrations(&mut rng, &truth, 30, 10);
+            let start = Instant::now();
+            let learned = learn::learn_exact(&demos)?;
+            times.push(start.elapsed());
+            steps += learned.steps;
+            let language = Language::of(&learned.tree).map_err(|e| LearnError::NoTreeForGoods {
+                reason: e.to_string(),
+            })?;
+            if demos.good.iter().all(|g| language.accepts(&as_words(g)))
+                && demos
+                    .bad
+                    .iter()
+                    .all(|b| !language.fits_partial(&as_words(b)))
+            {
+                consistent += 1;
+            }
+        }
+        times.sort();
+        let mean = times.iter().sum::<Duration>() / times.len() as u32;
+        println!(
+            "{objects:>2} objects, 30 good + 10 bad: mean {:.1} µs, median {:.1} µs, max {:.1} µs per learn; {consistent}/{trials} consistent; {:.0} steps on average",
+            mean.as_secs_f64() * 1e6,
+            times[times.len() / 2].as_secs_f64() * 1e6,
+            times.last().map_or(0.0, |t| t.as_secs_f64() * 1e6),
+            steps as f64 / trials as f64
+        );
+        let mut exact = 0;
+        let mut tried = 0;
+        for seed in 0..trials {
+            let mut rng = ChaCha8Rng::seed_from_u64(10_000 + seed);
+            let truth = sample::random_tree(&mut rng, objects);
+            let Some(all) = sample::all_executions(&truth, 5000) else {
+                continue;
+            };
+            tried += 1;
+            let demos = learn::Demonstrations::new(all, sample::violations(&mut rng, &truth, 10));
+            if learn::equivalent(&learn::learn_exact(&demos)?.tree, &truth) {
+                exact += 1;
+            }
+        }
+        println!("{:>2} objects, every execution given: {exact}/{tried} learned the ground truth exactly", objects);
+    }
     Ok(())
 }

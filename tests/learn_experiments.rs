@@ -18,7 +18,11 @@ fn check(exp: &sample::Experiment) {
         assert!(language.accepts(&as_words(g)), "{}: good {g:?}", exp.name);
     }
     for b in &exp.demos.bad {
-        assert!(!language.fits_partial(&as_words(b)), "{}: bad {b:?}", exp.name);
+        assert!(
+            !language.fits_partial(&as_words(b)),
+            "{}: bad {b:?}",
+            exp.name
+        );
     }
 }
 
@@ -41,7 +45,10 @@ fn learned_trees_are_deterministic() {
     shuffled.bad.reverse();
     let b = learn::learn_exact(&shuffled).unwrap();
     assert_eq!(a.tree, b.tree);
-    assert_eq!(a.tree.to_string(), "(AND (THEN 0 1 (OR 2 3)) (THEN 4 (AND 5 6)))");
+    assert_eq!(
+        a.tree.to_string(),
+        "(AND (THEN 0 1 (OR 2 3)) (THEN 4 (AND 5 6)))"
+    );
 }
 
 #[test]

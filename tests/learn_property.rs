@@ -17,10 +17,18 @@ fn assert_consistent(demos: &Demonstrations, truth: &grove_framework::Tree) {
     };
     let language = Language::of(&learned.tree).unwrap();
     for g in &demos.good {
-        assert!(language.accepts(&as_words(g)), "{} rejects good {g:?} (truth {truth})", learned.tree);
+        assert!(
+            language.accepts(&as_words(g)),
+            "{} rejects good {g:?} (truth {truth})",
+            learned.tree
+        );
     }
     for b in &demos.bad {
-        assert!(!language.fits_partial(&as_words(b)), "{} accepts bad {b:?} (truth {truth})", learned.tree);
+        assert!(
+            !language.fits_partial(&as_words(b)),
+            "{} accepts bad {b:?} (truth {truth})",
+            learned.tree
+        );
     }
 }
 

@@ -36,7 +36,10 @@ fn ga(c: &mut Criterion) {
     let mut group = c.benchmark_group("ga");
     group.sample_size(10);
     for exp in [sample::figure_9_2(), sample::figure_9_3()] {
-        for (label, fitness) in [("written", Fitness::AsWritten), ("corrected", Fitness::Corrected)] {
+        for (label, fitness) in [
+            ("written", Fitness::AsWritten),
+            ("corrected", Fitness::Corrected),
+        ] {
             let config = GaConfig {
                 fitness,
                 ..GaConfig::default()

@@ -48,9 +48,9 @@
 //!    (objects joined when some good has both and every good having both has them in the same
 //!    order), so that no pair the goods always order alike is interleaved; then every other
 //!    split, cutting the fewest consistently ordered pairs first, then the one with the fewest
-//!    interleavings (`C(|A|, |X|)`), then by object ids. (When a THEN cut or the first AND
-//!    split adds no object set, the other AND splits are listed only if the search comes back
-//!    to this node.)
+//!    interleavings (`C(|A|, |X|)`), then by object ids. Listing every split costs
+//!    `2^(|A|-1)`, so these are listed only when the search comes back to this node, and rank
+//!    after the THEN cuts and the first AND split whatever their count of new object sets.
 //!
 //! When the goods' common order is series-parallel (for instance when every ordering of the
 //! ground truth is demonstrated) the first choice at every node is the unique smallest tree
@@ -73,7 +73,8 @@ use super::demos::Demonstrations;
 use super::language::Op;
 use super::LearnError;
 use crate::task::{Leaf, Node, Tree};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
 
 /// A subproblem: objects, the root kind it may not have, the bad demonstrations to catch.
 type Key = (Mask, Option<Op>, Vec<usize>);
@@ -169,7 +170,7 @@ impl ExactLearner {
         }
 
         let all: Mask = full_mask(ids.len());
-        let mut search = Search::new(&bads, self.budget);
+        let mut search = Search::new(&bads, &goods, self.budget);
         let must: Vec<usize> = (0..bads.len()).collect();
         let found = search.first(all, &goods, &must);
         let steps = search.steps;
@@ -182,7 +183,7 @@ impl ExactLearner {
                 budget: self.budget,
             }),
             None => {
-                let mut goods_only = Search::new(&[], self.budget);
+                let mut goods_only = Search::new(&[], &goods, self.budget);
                 match goods_only.first(all, &goods, &[]) {
                     None => Err(LearnError::NoTreeForGoods {
                         reason: "their object sets and orders cannot be split into THEN, AND \
@@ -354,6 +355,10 @@ struct Search<'b> {
     incomplete: bool,
     /// Subproblems searched to the end without a single tree.
     failed: HashSet<Key>,
+    /// `after[u]`: the objects some good demonstration places after `u`.
+    after: [Mask; 64],
+    /// The listed AND splits of each object set (listing costs `2^(|A|-1)`).
+    listed: HashMap<Mask, (Rc<Vec<Mask>>, bool)>,
 }
 
 /// The objects of one child, its goods, and the bad demonstrations it alone can catch.
@@ -364,13 +369,23 @@ struct Part {
 }
 
 impl<'b> Search<'b> {
-    fn new(bads: &'b [Vec<u8>], budget: u64) -> Search<'b> {
+    fn new(bads: &'b [Vec<u8>], goods: &[Vec<u8>], budget: u64) -> Search<'b> {
+        let mut after = [0u64; 64];
+        for g in goods {
+            let mut later = 0u64;
+            for &l in g.iter().rev() {
+                after[l as usize] |= later;
+                later |= 1u64 << l;
+            }
+        }
         Search {
+            after,
             bads,
             steps: 0,
             budget,
             incomplete: false,
             failed: HashSet::new(),
+            listed: HashMap::new(),
         }
     }
 
@@ -381,6 +396,25 @@ impl<'b> Search<'b> {
             Flow::Stop
         });
         found
+    }
+
+    /// Whether some tree over `a` accepting the goods could reject bad demonstration `b`: it
+    /// needs two of its objects in `a` that it orders in a way no good demonstration does
+    /// (a THEN the other way round, or an OR between objects never placed together).
+    fn catchable(&self, b: usize, a: Mask) -> bool {
+        let bad = &self.bads[b];
+        let mut earlier = 0u64;
+        for &l in bad {
+            if a & (1u64 << l) == 0 {
+                continue;
+            }
+            // An earlier object u with no good placing u before l.
+            if letters(earlier).any(|u| self.after[u as usize] & (1u64 << l) == 0) {
+                return true;
+            }
+            earlier |= 1u64 << l;
+        }
+        false
     }
 
     fn tick(&mut self, n: u64) -> bool {
@@ -434,6 +468,9 @@ impl<'b> Search<'b> {
         if !self.tick(1) {
             return Flow::Stop;
         }
+        if must.iter().any(|&b| !self.catchable(b, a)) {
+            return Flow::Go;
+        }
         if a.count_ones() == 1 {
             if !must.is_empty() {
                 return Flow::Go;
@@ -455,16 +492,7 @@ impl<'b> Search<'b> {
             eager.push((new_sets(goods, x, a & !x), 1, 0, Op::And, x));
         }
         eager.sort_unstable_by_key(|c| (c.0, c.1, c.2));
-        let lazy = eager.first().is_some_and(|c| c.0 == 0);
-        let mut candidates = eager;
-        if !lazy && forbid != Some(Op::And) {
-            // The best so far adds object sets: every AND split competes on that count now.
-            if !self.and_splits_into(a, goods, first, &k_graph, &mut candidates) {
-                return Flow::Stop;
-            }
-            candidates.sort_unstable_by_key(|c| (c.0, c.1, c.2));
-        }
-        for &(_, _, _, op, x) in &candidates {
+        for &(_, _, _, op, x) in &eager {
             if Some(op) == forbid {
                 continue;
             }
@@ -472,7 +500,7 @@ impl<'b> Search<'b> {
                 return Flow::Stop;
             }
         }
-        if lazy && forbid != Some(Op::And) {
+        if forbid != Some(Op::And) {
             let mut rest = Vec::new();
             if !self.and_splits_into(a, goods, first, &k_graph, &mut rest) {
                 return Flow::Stop;
@@ -500,18 +528,22 @@ impl<'b> Search<'b> {
         k_graph: &[Mask; 64],
         out: &mut Vec<(u64, u8, usize, Op, Mask)>,
     ) -> bool {
-        let (rest, complete) = and_other_splits(a, goods, first, k_graph);
+        let (rest, complete) = match self.listed.get(&a) {
+            Some((rest, complete)) => (Rc::clone(rest), *complete),
+            None => {
+                let (rest, complete) = and_other_splits(a, goods, first, k_graph);
+                if !self.tick(rest.len() as u64) {
+                    return false;
+                }
+                let rest = Rc::new(rest);
+                self.listed.insert(a, (Rc::clone(&rest), complete));
+                (rest, complete)
+            }
+        };
         if !complete {
             self.incomplete = true;
         }
-        if !self.tick(rest.len() as u64) {
-            return false;
-        }
-        out.extend(
-            rest.into_iter()
-                .enumerate()
-                .map(|(i, x)| (new_sets(goods, x, a & !x), 2, i, Op::And, x)),
-        );
+        out.extend(rest.iter().enumerate().map(|(i, &x)| (0, 2, i, Op::And, x)));
         true
     }
 
@@ -542,7 +574,7 @@ impl<'b> Search<'b> {
                 .collect();
             if let [only] = touched.as_slice() {
                 // Within one child: only that child can catch it.
-                if (parts[*only].mask & bm).count_ones() < 2 {
+                if !self.catchable(b, parts[*only].mask) {
                     return Flow::Go;
                 }
                 parts[*only].must.push(b);
@@ -589,9 +621,7 @@ impl<'b> Search<'b> {
             if op == Op::Then && reversed_across(bad, x, y) {
                 continue;
             }
-            let in_x = bad.iter().filter(|&&l| x & (1u64 << l) != 0).count();
-            let in_y = bad.iter().filter(|&&l| y & (1u64 << l) != 0).count();
-            match (in_x >= 2, in_y >= 2) {
+            match (self.catchable(b, x), self.catchable(b, y)) {
                 (false, false) => return Flow::Go,
                 (true, false) => must_x.push(b),
                 (false, true) => must_y.push(b),

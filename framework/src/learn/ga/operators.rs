@@ -54,7 +54,7 @@ pub(crate) fn roulette(
     k: usize,
 ) -> Vec<(Rule, i128)> {
     let mut sorted: Vec<(Rule, i128)> = population.to_vec();
-    sorted.sort_by(|a, b| b.1.cmp(&a.1));
+    sorted.sort_by_key(|p| std::cmp::Reverse(p.1));
     let Some(&best) = sorted.first() else {
         return Vec::new();
     };
