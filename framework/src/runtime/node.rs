@@ -793,6 +793,12 @@ impl NodeCore {
                 if let Some(s) = stamp {
                     self.broadcast(ctx, PeerMsg::Release(s));
                 }
+                // The leaf is free again: `update` tells the parent so, and then the agent must
+                // decide again: its own round, started as the behaviour ended, may have reached
+                // the parent before this status did and found nothing to take.
+                self.update(ctx);
+                self.wake();
+                return;
             }
         }
         self.update(ctx);
