@@ -8,6 +8,8 @@
 //! enough agents. Independent WHILEs with few agents (the AND-of-two-WHILEs deadlock) are
 //! among the shapes generated.
 
+use grove_agents::scenario::{ProfileSpec, RobotSpec};
+use grove_agents::world::generic_profile;
 use grove_agents::{robots_from_arg, Metric, Setup};
 use grove_framework::runtime::{block_on_virtual, Delays, RunError};
 use grove_framework::task::{GoalKind, Leaf, Node, Tree};
@@ -138,19 +140,82 @@ proptest! {
                 refused.map(|(r, _)| r.completed)
             );
         }
-        let agents = asked.max(needed(&shape));
-        let robots = robots_from_arg(&agents.to_string()).unwrap();
-        let setup = Setup::generated(tree.clone(), &robots, seed, Metric::Grasp)
-            .map_err(|e| TestCaseError::fail(format!("setup: {e}")))?;
-        let (report, _) = block_on_virtual(setup.run(|team| if max_delay_ms > 0 {
-            team.delays(Delays { min: Duration::ZERO, max: Duration::from_millis(max_delay_ms), seed })
-        } else { team }))
-        .unwrap()
-        .map_err(|e| TestCaseError::fail(format!("run: {e}")))?;
-        prop_assert!(report.completed, "not completed: {tree} with {agents} agents");
-        let verdict = verify::check(&tree, &report.trace);
-        prop_assert!(verdict.is_ok(), "{tree} with {agents} agents, delay {max_delay_ms} ms:\n{verdict}");
+        let robots = robots_from_arg(&asked.max(needed(&shape)).to_string()).unwrap();
+        run_and_judge(&shape, &robots, seed, max_delay_ms)?;
     }
+
+    /// Independent WHILEs competing for a team with hardly an arm to spare: the deadlock
+    /// `(AND (WHILE (HOLD a) X) (WHILE (HOLD b) Y))` with two agents, and its relatives.
+    #[test]
+    fn independent_whiles_with_few_agents_never_deadlock(
+        kind in 0u8..3,
+        parts in prop::collection::vec(
+            prop_oneof![
+                3 => (any::<bool>(), shape().prop_filter("small", |s| leaves(s) <= 5))
+                    .prop_map(|(hold_first, a)| Shape::While { hold_first, action: Box::new(a) }),
+                1 => Just(Shape::Leaf { target: false }),
+            ],
+            2..=4,
+        ).prop_filter("at most 4 agents needed", |p| p.iter().map(needed).max().unwrap_or(1) <= 4),
+        extra in prop_oneof![3 => Just(0usize), 1 => Just(1usize)],
+        seed in any::<u64>(),
+        max_delay_ms in prop_oneof![Just(0u64), 1u64..300],
+    ) {
+        let shape = Shape::Goal(kind, parts);
+        run_and_judge(&shape, &long_reach(needed(&shape) + extra), seed, max_delay_ms)?;
+    }
+}
+
+/// `n` generic robots that reach the whole table. With the stock reach some spots are within
+/// one robot's reach only; when every robot able to finish an action is holding, or a knocked
+/// object rolls out of the free robots' reach mid-action, nobody can finish it without dropping
+/// a hold. That is the world's doing, not admission's, so this test leaves reach out of it.
+fn long_reach(n: usize) -> Vec<RobotSpec> {
+    let mut profile = generic_profile();
+    profile.reach.max_distance = 2.0;
+    (1..=n)
+        .map(|i| RobotSpec {
+            name: Some(format!("robot{i}")),
+            profile: Some(ProfileSpec::Inline(profile.clone())),
+            base: None,
+        })
+        .collect()
+}
+
+/// Runs the tree of `shape` with `robots` and judges the trace.
+fn run_and_judge(
+    shape: &Shape,
+    robots: &[RobotSpec],
+    seed: u64,
+    max_delay_ms: u64,
+) -> Result<(), TestCaseError> {
+    let tree = Tree::new(build(shape, &mut 0));
+    let agents = robots.len();
+    let setup = Setup::generated(tree.clone(), robots, seed, Metric::Grasp)
+        .map_err(|e| TestCaseError::fail(format!("setup: {e}")))?;
+    let (report, _) = block_on_virtual(setup.run(|team| {
+        if max_delay_ms > 0 {
+            team.delays(Delays {
+                min: Duration::ZERO,
+                max: Duration::from_millis(max_delay_ms),
+                seed,
+            })
+        } else {
+            team
+        }
+    }))
+    .unwrap()
+    .map_err(|e| TestCaseError::fail(format!("run: {e}")))?;
+    prop_assert!(
+        report.completed,
+        "not completed: {tree} with {agents} agents"
+    );
+    let verdict = verify::check(&tree, &report.trace);
+    prop_assert!(
+        verdict.is_ok(),
+        "{tree} with {agents} agents, delay {max_delay_ms} ms:\n{verdict}"
+    );
+    Ok(())
 }
 
 /// The checker is not a rubber stamp: the same real trace, tampered with, is rejected.

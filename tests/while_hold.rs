@@ -416,3 +416,35 @@ async fn a_hold_outside_a_while_is_released_at_once() {
         }
     }
 }
+
+/// Only robot1 can reach `b`, and robot1 is nearer the object to hold (and wins ties): were it
+/// to hold, it would wait for itself. An agent never takes a hold whose action has a leaf only it can do.
+#[tokio::test(start_paused = true)]
+async fn an_agent_never_holds_when_the_action_needs_it() {
+    let scenario = |hold_at: &str| {
+        format!(
+            "task: (WHILE (HOLD a) (PLACE b))\n\
+             robots:\n  - {{name: robot1, base: [0.0, 0.6, -90]}}\n  - {{name: robot2, base: [0.0, -0.6, 90]}}\n\
+             objects:\n  - {{name: a, shape: {{box: {{size: [0.05, 0.05, 0.08]}}}}, at: {hold_at}, goal: [-0.1, 0.0]}}\n\
+             \x20 - {{name: b, shape: {{box: {{size: [0.05, 0.05, 0.08]}}}}, at: [0.0, 0.58], goal: [0.1, 0.4]}}\n"
+        )
+    };
+    let text = scenario("[0.0, 0.3]");
+    let scn = Scenario::from_text(&text, "test").unwrap();
+    let setup = Setup::from_scenario(&scn, "test", None, Some(1), Metric::Grasp).unwrap();
+    let (report, _) = setup
+        .run(|t| t.time_limit(Duration::from_secs(300)))
+        .await
+        .unwrap();
+    assert_valid(&setup.tree, &report);
+    let hold = attempts(&report.trace, &[0]);
+    assert!(hold.iter().all(|h| h.agent == "robot2"), "{hold:?}");
+    assert_eq!(attempts(&report.trace, &[1])[0].agent, "robot1");
+
+    // With the object to hold out of robot2's reach too, nobody can do it: refused.
+    let text = scenario("[0.0, 0.56]").replace("goal: [-0.1, 0.0]", "goal: [0.1, 0.3]");
+    let scn = Scenario::from_text(&text, "test").unwrap();
+    let setup = Setup::from_scenario(&scn, "test", None, Some(1), Metric::Grasp).unwrap();
+    let err = setup.run(|t| t).await.unwrap_err();
+    assert!(err.to_string().contains("only robot1 can hold a"), "{err}");
+}

@@ -76,18 +76,39 @@ pub(crate) struct HoldEntry {
     pub working: bool,
 }
 
+/// For each hold a WHILE keeps: the leaves of its action (nested holds included), each with the
+/// agents able to do it, as the team perceived it before the start.
+pub(crate) type Needs = HashMap<NodeId, Vec<(NodeId, BTreeSet<AgentIx>)>>;
+
+/// How the holds of one tree relate, the same for every agent.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HoldPlan {
+    /// Each hold's conflicting holds.
+    pub conflicts: HashMap<NodeId, Vec<NodeId>>,
+    /// Each hold's enclosing holds: those whose action holds its WHILE.
+    pub enclosing: HashMap<NodeId, Vec<NodeId>>,
+    /// What each hold's action needs.
+    pub needs: Needs,
+}
+
 /// One agent's book of holds: which holds conflict, and who is on each.
 pub(crate) struct HoldBook {
-    conflicts: HashMap<NodeId, Vec<NodeId>>,
-    entries: Mutex<HashMap<NodeId, HoldEntry>>,
+    me: AgentIx,
+    plan: std::sync::Arc<HoldPlan>,
+    state: Mutex<BookState>,
+}
+
+#[derive(Default)]
+struct BookState {
+    entries: HashMap<NodeId, HoldEntry>,
+    /// Leaves of some hold's action known to be done.
+    done: HashSet<NodeId>,
 }
 
 /// The hold leaves of `tree` that their WHILE keeps holding (`is_hold` says which leaf is a
-/// WHILE's hold), each with the holds it conflicts with.
-pub(crate) fn conflicts(
-    tree: &Tree,
-    is_hold: impl Fn(&Path, &Node) -> bool,
-) -> HashMap<NodeId, Vec<NodeId>> {
+/// WHILE's hold), each with the holds it conflicts with and the holds that enclose it; `needs`
+/// left empty.
+pub(crate) fn plan(tree: &Tree, is_hold: impl Fn(&Path, &Node) -> bool) -> HoldPlan {
     // Each hold: its id, and the paths of its WHILE's action children.
     let nodes = tree.nodes();
     let mut holds: Vec<(NodeId, Path, Vec<Path>)> = Vec::new();
@@ -105,57 +126,86 @@ pub(crate) fn conflicts(
         }
     }
     let inside = |w: &Path, actions: &[Path]| actions.iter().any(|a| w.0.starts_with(&a.0));
-    let mut out = HashMap::new();
+    let mut out = HoldPlan::default();
     for (id, w, actions) in &holds {
         let others = holds
             .iter()
             .filter(|(o, ow, oa)| o != id && !inside(ow, actions) && !inside(w, oa))
             .map(|(o, _, _)| *o)
             .collect();
-        out.insert(*id, others);
+        out.conflicts.insert(*id, others);
+        let outer = holds
+            .iter()
+            .filter(|(o, _, oa)| o != id && inside(w, oa))
+            .map(|(o, _, _)| *o)
+            .collect();
+        out.enclosing.insert(*id, outer);
     }
     out
 }
 
 impl HoldBook {
-    /// A book for holds that conflict as `conflicts` says, nobody on any yet.
-    pub fn new(conflicts: HashMap<NodeId, Vec<NodeId>>) -> HoldBook {
+    /// Agent `me`'s book for the holds of `plan`, nobody on any yet.
+    pub fn new(me: AgentIx, plan: std::sync::Arc<HoldPlan>) -> HoldBook {
         HoldBook {
-            conflicts,
-            entries: Mutex::new(HashMap::new()),
+            me,
+            plan,
+            state: Mutex::new(BookState::default()),
         }
     }
 
-    fn entries(&self) -> std::sync::MutexGuard<'_, HashMap<NodeId, HoldEntry>> {
-        self.entries.lock().unwrap_or_else(|p| p.into_inner())
+    fn state(&self) -> std::sync::MutexGuard<'_, BookState> {
+        self.state.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// Whether `leaf` is a hold that admission governs.
     pub fn governs(&self, leaf: NodeId) -> bool {
-        self.conflicts.contains_key(&leaf)
+        self.plan.conflicts.contains_key(&leaf)
     }
 
-    /// Whether a hold conflicting with `hold` is under way or claimed, as far as this agent
-    /// knows: then `hold` must wait.
+    /// Records that `leaf` is done: no hold waits on the agents able to do it any more.
+    /// Returns true when that is news to a tree with holds (a hold may be free now).
+    pub fn leaf_done(&self, leaf: NodeId) -> bool {
+        !self.plan.needs.is_empty() && self.state().done.insert(leaf)
+    }
+
+    /// Whether this agent must not take `hold` now, as far as it knows:
+    ///
+    /// - a conflicting hold is under way or claimed; or
+    /// - some unfinished leaf of its action could then be done only by agents that would all
+    ///   be holding: this one, and the holders of the holds that enclose it (it would wait for
+    ///   itself, or for them).
     pub fn blocked(&self, hold: NodeId) -> bool {
-        let Some(others) = self.conflicts.get(&hold) else {
+        let Some(others) = self.plan.conflicts.get(&hold) else {
             return false;
         };
-        let entries = self.entries();
-        others
-            .iter()
-            .any(|o| entries.get(o).is_some_and(|e| !e.agents.is_empty()))
+        let st = self.state();
+        let busy_with = |o: &NodeId| st.entries.get(o).is_some_and(|e| !e.agents.is_empty());
+        if others.iter().any(busy_with) {
+            return true;
+        }
+        let mut holding: BTreeSet<AgentIx> = [self.me].into();
+        for outer in self.plan.enclosing.get(&hold).into_iter().flatten() {
+            if let Some(e) = st.entries.get(outer) {
+                holding.extend(e.agents.iter().copied());
+            }
+        }
+        self.plan.needs.get(&hold).is_some_and(|needs| {
+            needs
+                .iter()
+                .any(|(leaf, able)| !st.done.contains(leaf) && able.is_subset(&holding))
+        })
     }
 
     /// Whether this agent's own claim on a hold conflicting with `hold` beats a peer's claim
     /// stamped `stamp` (it is earlier, or already being carried out).
     pub fn beats(&self, hold: NodeId, stamp: &Stamp) -> bool {
-        let Some(others) = self.conflicts.get(&hold) else {
+        let Some(others) = self.plan.conflicts.get(&hold) else {
             return false;
         };
-        let entries = self.entries();
+        let st = self.state();
         others.iter().any(|o| {
-            entries
+            st.entries
                 .get(o)
                 .is_some_and(|e| e.working || e.mine.as_ref().is_some_and(|m| m < stamp))
         })
@@ -164,8 +214,8 @@ impl HoldBook {
     /// Records what the leaf `hold` knows now. Returns true when an agent left it (a hold
     /// waiting on it may be free now).
     pub fn sync(&self, hold: NodeId, entry: HoldEntry) -> bool {
-        let mut entries = self.entries();
-        let old = entries.entry(hold).or_default();
+        let mut st = self.state();
+        let old = st.entries.entry(hold).or_default();
         if *old == entry {
             return false;
         }
@@ -199,10 +249,10 @@ mod tests {
     use super::*;
     use crate::task::parse;
 
-    fn holds_of(text: &str) -> (Tree, HashMap<NodeId, Vec<NodeId>>) {
+    fn holds_of(text: &str) -> (Tree, HoldPlan) {
         let tree = parse(text).unwrap();
-        let c = conflicts(&tree, |_, n| n.as_leaf().is_some_and(|l| l.is_hold()));
-        (tree, c)
+        let p = plan(&tree, |_, n| n.as_leaf().is_some_and(|l| l.is_hold()));
+        (tree, p)
     }
 
     fn id(tree: &Tree, path: &[usize]) -> NodeId {
@@ -212,9 +262,10 @@ mod tests {
 
     #[test]
     fn independent_whiles_conflict_nested_ones_do_not() {
-        let (tree, c) = holds_of(
+        let (tree, p) = holds_of(
             "(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (WHILE (HOLD c) (PLACE y))))",
         );
+        let c = &p.conflicts;
         let (a, b, cc) = (
             id(&tree, &[0, 0]),
             id(&tree, &[1, 0]),
@@ -223,13 +274,41 @@ mod tests {
         assert_eq!(c[&a], vec![b, cc]);
         assert_eq!(c[&b], vec![a]);
         assert_eq!(c[&cc], vec![a]);
+        assert_eq!(p.enclosing[&cc], vec![b]);
+        assert!(p.enclosing[&a].is_empty() && p.enclosing[&b].is_empty());
+    }
+
+    #[test]
+    fn a_hold_waits_when_its_action_would_have_nobody_left() {
+        let (tree, mut p) = holds_of("(WHILE (HOLD a) (WHILE (HOLD b) (PLACE y)))");
+        let (a, b, y) = (id(&tree, &[0]), id(&tree, &[1, 0]), id(&tree, &[1, 1]));
+        // Only agents 0 and 1 can place y.
+        p.needs
+            .insert(b, vec![(y, [AgentIx(0), AgentIx(1)].into())]);
+        let p = std::sync::Arc::new(p);
+        let book1 = HoldBook::new(AgentIx(1), p.clone());
+        let book2 = HoldBook::new(AgentIx(2), p);
+        assert!(!book1.blocked(b) && !book2.blocked(b));
+        let outer = HoldEntry {
+            agents: [AgentIx(0)].into(),
+            ..HoldEntry::default()
+        };
+        book1.sync(a, outer.clone());
+        book2.sync(a, outer);
+        assert!(
+            book1.blocked(b),
+            "agent 0 holds a: agent 1 must not hold b too"
+        );
+        assert!(!book2.blocked(b), "agent 2 may: agent 1 is left for y");
+        book1.leaf_done(y);
+        assert!(!book1.blocked(b), "nothing left that needs agent 1");
     }
 
     #[test]
     fn a_claim_blocks_and_beats_conflicting_holds_only() {
-        let (tree, c) = holds_of("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))");
+        let (tree, p) = holds_of("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))");
         let (a, b) = (id(&tree, &[0, 0]), id(&tree, &[1, 0]));
-        let book = HoldBook::new(c);
+        let book = HoldBook::new(AgentIx(0), std::sync::Arc::new(p));
         let stamp = |nanos| Stamp {
             nanos,
             agent: "r".into(),

@@ -333,6 +333,9 @@ impl NodeCore {
         let Role::Leaf(l) = &self.role else {
             return;
         };
+        if l.done && ctx.holds.leaf_done(self.id) {
+            self.wake();
+        }
         if !ctx.holds.governs(self.id) {
             return;
         }

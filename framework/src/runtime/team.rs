@@ -3,7 +3,7 @@
 
 use super::agent::{AgentActor, AgentArgs};
 use super::behaviour::{BehaviourBook, Body};
-use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook};
+use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook, Needs};
 use super::node::AgentContext;
 use super::protocol::{AgentIx, AgentMsg};
 use super::record::{Listener, Recorder};
@@ -12,6 +12,7 @@ use super::transport::{Delays, LocalNetwork, PeerTransport};
 use crate::task::{GoalKind, Node, NodeId, Path, Tree};
 use crate::trace::Trace;
 use ractor::{Actor, ActorRef};
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 use std::time::Duration;
 use thiserror::Error;
@@ -171,6 +172,13 @@ impl Team {
                 return Err(RunError::DuplicateName(m.name.clone()));
             }
         }
+        let excluded = self.hold_exclusions(tree);
+        let ids: HashMap<Path, NodeId> = tree
+            .nodes()
+            .into_iter()
+            .enumerate()
+            .map(|(i, (p, _))| (p, NodeId(i as u32)))
+            .collect();
         for (path, node) in tree.nodes() {
             match node {
                 Node::Goal(goal) => {
@@ -181,7 +189,7 @@ impl Team {
                         });
                     }
                     if goal.kind == GoalKind::While {
-                        self.check_while(&path, node)?;
+                        self.check_while(&path, node, &ids, &excluded)?;
                     }
                     if path.0.is_empty() {
                         self.check_nesting(node)?;
@@ -235,7 +243,59 @@ impl Team {
         Ok(())
     }
 
-    fn check_while(&self, path: &Path, node: &Node) -> Result<(), RunError> {
+    /// For each member, the holds it must never take: those whose WHILE's action has a leaf
+    /// that this member alone can do. Holding, it would wait for itself forever.
+    fn hold_exclusions(&self, tree: &Tree) -> Vec<HashSet<NodeId>> {
+        let mut out = vec![HashSet::new(); self.members.len()];
+        for (hold, needs) in self.hold_needs(tree) {
+            for (_, able) in needs {
+                if let [only] = able.iter().collect::<Vec<_>>().as_slice() {
+                    out[only.0 as usize].insert(hold);
+                }
+            }
+        }
+        out
+    }
+
+    /// For each hold a WHILE keeps: the leaves of its action, each with the members able to
+    /// do it (by their potential now, before the start).
+    fn hold_needs(&self, tree: &Tree) -> Needs {
+        let kept = kept_holds(tree, &self.rules, &self.behaviours);
+        let nodes = tree.nodes();
+        let mut out = Needs::new();
+        for (hold, (hold_path, _)) in nodes.iter().enumerate() {
+            if !kept.contains(hold_path) {
+                continue;
+            }
+            let Some((_, up)) = hold_path.0.split_last() else {
+                continue;
+            };
+            let goal = Path(up.to_vec());
+            let mut needs = Vec::new();
+            for (id, (path, node)) in nodes.iter().enumerate() {
+                let Some(leaf) = node.as_leaf() else { continue };
+                if path == hold_path || !path.starts_with(&goal) {
+                    continue;
+                }
+                let behaviour = self.behaviours.for_leaf(leaf);
+                let able = (0..self.members.len())
+                    .filter(|&m| behaviour.potential(leaf, self.members[m].body.as_ref()) > 0.0)
+                    .map(|m| AgentIx(m as u16))
+                    .collect();
+                needs.push((NodeId(id as u32), able));
+            }
+            out.insert(NodeId(hold as u32), needs);
+        }
+        out
+    }
+
+    fn check_while(
+        &self,
+        path: &Path,
+        node: &Node,
+        ids: &HashMap<Path, NodeId>,
+        excluded: &[HashSet<NodeId>],
+    ) -> Result<(), RunError> {
         if self.members.len() < 2 {
             return Err(RunError::While {
                 path: path.clone(),
@@ -255,15 +315,33 @@ impl Team {
             });
         };
         let behaviour = self.behaviours.for_leaf(hold);
-        if !self
-            .members
-            .iter()
-            .any(|m| behaviour.potential(hold, m.body.as_ref()) > 0.0)
-        {
+        let able: Vec<usize> = (0..self.members.len())
+            .filter(|&m| behaviour.potential(hold, self.members[m].body.as_ref()) > 0.0)
+            .collect();
+        if able.is_empty() {
             return Err(RunError::While {
                 path: path.clone(),
                 why: format!("no agent of the team can hold {}", hold.object),
             });
+        }
+        let id =
+            kept_hold(node, &self.rules, &self.behaviours).and_then(|i| ids.get(&path.child(i)));
+        if let Some(id) = id {
+            if able.iter().all(|&m| excluded[m].contains(id)) {
+                let names: Vec<&str> = able
+                    .iter()
+                    .map(|&m| self.members[m].name.as_str())
+                    .collect();
+                return Err(RunError::While {
+                    path: path.clone(),
+                    why: format!(
+                        "only {} can hold {}, and each of them is also the only agent able to do \
+                         a leaf of the action",
+                        names.join(", "),
+                        hold.object
+                    ),
+                });
+            }
         }
         Ok(())
     }
@@ -279,7 +357,9 @@ impl Team {
         let transport: Arc<dyn PeerTransport> = network.clone();
         let (done_tx, mut done_rx) = mpsc::unbounded_channel();
         let kept = kept_holds(&tree, &self.rules, &self.behaviours);
-        let conflicts = holds::conflicts(&tree, |path, _| kept.contains(path));
+        let mut plan = holds::plan(&tree, |path, _| kept.contains(path));
+        plan.needs = self.hold_needs(&tree);
+        let plan = Arc::new(plan);
         let mut agents: Vec<ActorRef<AgentMsg>> = Vec::with_capacity(n);
         let mut handles = Vec::with_capacity(n);
         for (i, member) in self.members.iter().enumerate() {
@@ -293,7 +373,7 @@ impl Team {
                 transport: transport.clone(),
                 recorder: recorder.clone(),
                 body: member.body.clone(),
-                holds: HoldBook::new(conflicts.clone()),
+                holds: HoldBook::new(AgentIx(i as u16), plan.clone()),
             });
             let spawned = Actor::spawn(
                 None,
