@@ -229,9 +229,9 @@ fn check_goods(goods: &[Vec<u8>], ids: &[u32]) -> Result<(), LearnError> {
                 let names = |m: Mask| -> Vec<u32> { letters(m).map(|l| ids[l as usize]).collect() };
                 return Err(LearnError::NoTreeForGoods {
                     reason: format!(
-                        "one good demonstration places {:?} and another places {:?} and more; \
-                         every execution of a tree places a set of objects that is never part of \
-                         another execution's",
+                        "one good demonstration places the objects {:?}, another {:?}, which \
+                         include them; no execution of a tree places part of what another \
+                         places",
                         names(small),
                         names(big)
                     ),
