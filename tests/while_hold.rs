@@ -316,13 +316,21 @@ async fn a_holder_whose_node_actors_fail_keeps_or_retakes_the_hold() {
     // Fail the holder's HOLD leaf, its WHILE and the action's nodes, at moments all through
     // the hold: picking up, holding, being released, putting down.
     let targets = [vec![0, 0], vec![0], vec![0, 1], vec![0, 1, 1], vec![]];
+    // And at the very moments the holder's leaf is told something: the hold starts, the
+    // action ends (the release), the hold ends.
+    let held = step_at(&clean.trace, &[0, 0], &holder, "hold").unwrap();
+    let released = attempts(&clean.trace, &[0, 1, 1])[0].end.unwrap();
+    let mut moments: Vec<f64> = (0..=12)
+        .map(|k| start + (end - start) * f64::from(k) / 12.0)
+        .collect();
+    moments.extend([held, released, end]);
     let mut runs = 0;
-    for k in 0..=12 {
-        let at = start + (end - start) * f64::from(k) / 12.0;
+    for (k, &at) in moments.iter().enumerate() {
         for (j, path) in targets.iter().enumerate() {
             let delays = Delays {
                 min: Duration::ZERO,
-                max: Duration::from_millis(40),
+                // Exact moments are exact only without delays.
+                max: Duration::from_millis(if k > 12 { 0 } else { 40 }),
                 seed: k as u64 * 10 + j as u64,
             };
             let (report, _) = setup
@@ -339,12 +347,22 @@ async fn a_holder_whose_node_actors_fail_keeps_or_retakes_the_hold() {
                 report.completed,
                 "fault at {at:.2} on {path:?}: not completed"
             );
+            let restarts = report
+                .trace
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Restarted && e.path.0 == *path)
+                .count();
+            assert_eq!(
+                restarts, 1,
+                "fault at {at:.2} on {path:?} restarts its actor"
+            );
             let verdict = verify::check(&setup.tree, &report.trace);
             assert!(verdict.is_ok(), "fault at {at:.2} on {path:?}:\n{verdict}");
             runs += 1;
         }
     }
-    assert_eq!(runs, 13 * targets.len());
+    assert_eq!(runs, moments.len() * targets.len());
 }
 
 /// `(AND (WHILE (HOLD a) X) (WHILE (HOLD b) Y))` with two agents: if both held, nobody would

@@ -26,6 +26,22 @@
 //! every hold is eventually released. Independent WHILEs take turns; nested ones run together.
 //! The price is parallelism: two independent WHILEs never hold at the same time, even with
 //! agents to spare.
+//!
+//! # Who may hold: never the agent the action needs
+//!
+//! A free agent is no use to an action it cannot do. Before the start the team notes, for each
+//! leaf of each hold's action, which agents are able to do it ([`HoldPlan::needs`], from their
+//! potentials then). An agent does not take a hold while some unfinished leaf of its action
+//! could then be done only by agents that would all be holding: itself and the holders of the
+//! enclosing holds. `Team::check` refuses a WHILE whose every able holder is, alone, needed by
+//! its action. What this cannot foresee is the world changing mid-action (a knocked object
+//! rolling out of every free agent's reach): the action then waits for a holder, and the hold
+//! cannot be dropped without breaking the WHILE.
+//!
+//! Why not the alternatives: a hold that times out and backs off would put an object down
+//! half-way through its action, which is exactly what WHILE forbids, and two backing-off
+//! holders can livelock; a team-wide count of free arms needs the same agreement as this, but
+//! still deadlocks on nested WHILEs (two independent chains each holding their outer object).
 
 use super::behaviour::BehaviourBook;
 use super::protocol::{AgentIx, Stamp};

@@ -25,8 +25,16 @@
 //!   stamp (virtual time, agent name): the earliest claim wins, the loser's agent lowers its
 //!   activation for that leaf (it will not bid for it while the claim stands) and moves on. A
 //!   finished leaf is marked done on every agent.
+//! - **Holds** (WHILE): a HOLD leaf's agent picks its object up, reports `holding` and stays
+//!   working, taking no other leaf, until its WHILE (on its own agent, once any agent finished
+//!   the action) tells it the hold may end. WHILE activates its action only once some agent
+//!   holds, so from then on its potential is its action's. *Hold admission* keeps the holds
+//!   under way to one chain of nested WHILEs, and keeps an agent off a hold whose action would
+//!   then have nobody able left; with more agents than WHILEs nest deep (`Team::check`), no
+//!   team ends up with every free arm holding.
 //! - **Supervision**: each agent supervises its node actors; a failed node actor is restarted
-//!   over its kept state and resynchronises with its neighbours and peers.
+//!   over its kept state and resynchronises with its neighbours and peers; what the agent told
+//!   a leaf that died before hearing it (`holding`, the behaviour's end) is said again.
 //!
 //! Everything is event-driven: no loop polls, nothing sleeps but the arm's motions, and an idle
 //! team costs nothing.
