@@ -36,6 +36,11 @@ pub const TABLE_HALF_X: f32 = 0.45;
 pub const TABLE_HALF_Y: f32 = 0.3;
 /// The least distance between generated spots (object and goal centres).
 pub const SPACING: f32 = 0.08;
+/// A generated object is placed only where some robot of the team that can bring it to its
+/// goal grasps it with at least this score (0–100): such a grasp holds 95 % of the time
+/// ([`grasp::success_probability`]), so the team is all but sure to get it done within its
+/// attempts. Other robots may score anything, 0 included (too wide for their gripper).
+pub const GENERATED_MIN_SCORE: f32 = 40.0;
 
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize)]
@@ -296,7 +301,7 @@ pub fn place_robots(specs: &[RobotSpec]) -> Result<Vec<SimRobot>, ScenarioError>
 /// Builds the world of a task: the given objects where they are given, every other object a
 /// leaf names generated from `seed` — a random shape and size (boxes, cylinders, balls) at a
 /// random free spot on the table, with a free goal spot, such that at least one robot can
-/// grasp it there and reach its goal.
+/// grasp it there with a score of at least [`GENERATED_MIN_SCORE`] and reach its goal.
 pub fn build_world(
     tree: &Tree,
     robots: Vec<SimRobot>,
@@ -439,10 +444,12 @@ fn generate(
         let yaw = rng.random_range(0.0..PI);
         let pose = standing_pose(&shape, spot.x, spot.y, yaw);
         let half = shape.height() / 2.0;
+        // Only robots that grasp it comfortably count: a robot that can barely hold it fails
+        // most of its attempts, and may be the only one that can grasp it at all.
         let able: Vec<usize> = (0..robots.len())
             .filter(|&r| {
                 let rb = &robots[r];
-                grasp::score(&shape, &pose, &rb.base, &rb.profile).score > 0.0
+                grasp::score(&shape, &pose, &rb.base, &rb.profile).score >= GENERATED_MIN_SCORE
             })
             .collect();
         if able.is_empty() {
@@ -468,7 +475,7 @@ fn generate(
     }
     Err(ScenarioError::Object {
         object: name.to_string(),
-        message: "no spot on the table where a robot of this team can grasp it".into(),
+        message: "no spot on the table where a robot of this team can grasp it well".into(),
     })
 }
 
