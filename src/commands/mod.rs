@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod compare_metrics;
 pub mod demo;
 pub mod learn;
 pub mod parse;
@@ -13,13 +14,20 @@ pub mod trials;
 use anyhow::Context;
 use grove_framework::task::{self, TaskFile, Tree};
 
-/// Reads a tree given on the command line: notation when it starts with `(`, otherwise the path
-/// of a task file.
+/// Reads a tree given on the command line: a task file when such a file exists, otherwise the
+/// tree in notation (`(THEN ...)`, or a lone learned leaf such as `5`).
 pub fn read_tree(arg: &str) -> anyhow::Result<Tree> {
-    if arg.trim_start().starts_with('(') {
-        task::parse(arg).with_context(|| "in the tree given on the command line".to_string())
-    } else {
-        let (_, tree) = TaskFile::load(std::path::Path::new(arg))?;
-        Ok(tree)
+    let path = std::path::Path::new(arg);
+    let looks_like_a_file = arg.contains(['.', '/', '\\']);
+    if !arg.trim_start().starts_with('(') && (path.is_file() || looks_like_a_file) {
+        let (_, tree) = TaskFile::load(path)?;
+        return Ok(tree);
     }
+    task::parse(arg).with_context(|| {
+        if arg.trim_start().starts_with('(') {
+            "in the tree given on the command line".to_string()
+        } else {
+            format!("`{arg}` is no task file, and as a tree in notation")
+        }
+    })
 }

@@ -74,7 +74,7 @@ pub enum NodeSpec {
 #[derive(Debug, Error)]
 pub enum TaskFileError {
     /// The file could not be read at all.
-    #[error("{file}: {source}")]
+    #[error("cannot read {file}")]
     Io {
         /// The file.
         file: String,

@@ -87,6 +87,10 @@ pub fn parse_with(src: &str, custom_goals: &[&str]) -> Result<Tree, NotationErro
     };
     let root = match reader.tokens.first() {
         None => return Err(error(end, "the tree is empty".into())),
+        // A lone word is a bare leaf: a learned tree of one object prints as `5`.
+        Some((Token::Word(w), _)) if reader.tokens.len() == 1 => {
+            return Ok(Tree::new(Node::Leaf(Leaf::bare(*w))))
+        }
         Some((Token::Word(w), at)) => {
             return Err(error(
                 *at,
@@ -314,6 +318,7 @@ mod tests {
             "(THEN 0 (AND 1 2))",
             "(WHILE (HOLD yellow_bar) (PLACE pink_bar green_leg on_l))",
             "(OR (PUT book shelf in+front+of) (PICK+UP pen))",
+            "5",
         ] {
             let tree = parse(text).unwrap();
             assert_eq!(tree.to_string(), text);
