@@ -78,3 +78,17 @@ async fn trials_are_reproducible_from_their_seed() {
     assert_eq!(a, b);
     assert_eq!(a.seeds, [40, 41, 42, 43, 44]);
 }
+
+#[tokio::test(start_paused = true)]
+async fn a_task_refused_in_every_trial_is_an_error() {
+    let tree = parse("(WHILE (HOLD a) (PLACE b))").unwrap();
+    let robots = robots_from_arg("1").unwrap();
+    let err = trials::run(&tree, &robots, 3, 1, Metric::Grasp)
+        .await
+        .unwrap_err();
+    assert!(
+        matches!(err, trials::TrialError::Run { trial: 1, .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("two agents"), "{err}");
+}

@@ -41,7 +41,7 @@ pub enum TrialError {
         /// Why.
         error: ScenarioError,
     },
-    /// The team refused the task (it is checked before every trial).
+    /// The team refused the task in every trial (it is checked before each).
     #[error("trial {trial} (seed {seed}): {error}")]
     Run {
         /// The trial, from 1.
@@ -68,6 +68,10 @@ pub struct Trials {
     pub completed: u32,
     /// The trials (from 1) whose trace the checker rejected, with its report.
     pub violations: Vec<(u32, String)>,
+    /// The trials (from 1) whose world the team could not carry the task out in (refused by
+    /// `Team::check` before the start, e.g. the only robot able to hold an object is also the
+    /// only one able to do its action), with why. They count in no position.
+    pub refused: Vec<(u32, String)>,
 }
 
 /// The seed of trial `i` (from 0) of a set started from `seed`.
@@ -118,7 +122,9 @@ pub async fn run(
         seeds: Vec::new(),
         completed: 0,
         violations: Vec::new(),
+        refused: Vec::new(),
     };
+    let mut first_refusal = None;
     for i in 0..trials {
         let s = trial_seed(seed, i);
         let setup = Setup::generated(tree.clone(), robots, s, metric).map_err(|error| {
@@ -128,14 +134,18 @@ pub async fn run(
                 error,
             }
         })?;
-        let (report, _) = setup
-            .run(|team| team)
-            .await
-            .map_err(|error| TrialError::Run {
-                trial: i + 1,
-                seed: s,
-                error,
-            })?;
+        let report = match setup.run(|team| team).await {
+            Ok((report, _)) => report,
+            Err(error) => {
+                out.refused.push((i + 1, error.to_string()));
+                first_refusal.get_or_insert(TrialError::Run {
+                    trial: i + 1,
+                    seed: s,
+                    error,
+                });
+                continue;
+            }
+        };
         if report.completed {
             out.completed += 1;
         }
@@ -156,6 +166,11 @@ pub async fn run(
         out.orders.push(order);
         out.seeds.push(s);
     }
+    if trials > 0 && out.refused.len() == trials as usize {
+        if let Some(e) = first_refusal {
+            return Err(e);
+        }
+    }
     let columns = out.columns();
     for row in &mut out.counts {
         row.resize(columns, 0);
@@ -164,7 +179,7 @@ pub async fn run(
 }
 
 impl Trials {
-    /// How many trials were run.
+    /// How many trials were run (not counting refused ones).
     pub fn trials(&self) -> usize {
         self.orders.len()
     }

@@ -70,11 +70,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         println!("heat map: {}", path.display());
     }
     let mut ok = true;
-    if results.completed < args.trials {
+    if !results.refused.is_empty() {
         eprintln!(
-            "grove: {} of {} trials did not finish the task",
-            args.trials - results.completed,
+            "grove: {} of {} trials refused before the start (not counted):",
+            results.refused.len(),
             args.trials
+        );
+        for (trial, why) in &results.refused {
+            eprintln!("  trial {trial}: {why}");
+        }
+        ok = false;
+    }
+    let ran = args.trials - results.refused.len() as u32;
+    if results.completed < ran {
+        eprintln!(
+            "grove: {} of {ran} trials did not finish the task",
+            ran - results.completed,
         );
         ok = false;
     }

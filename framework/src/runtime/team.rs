@@ -332,11 +332,16 @@ impl Team {
                     .iter()
                     .map(|&m| self.members[m].name.as_str())
                     .collect();
+                let who = if names.len() == 1 {
+                    "it is"
+                } else {
+                    "each of them is"
+                };
                 return Err(RunError::While {
                     path: path.clone(),
                     why: format!(
-                        "only {} can hold {}, and each of them is also the only agent able to do \
-                         a leaf of the action",
+                        "only {} can hold {}, and {who} also the only agent able to do a leaf \
+                         of its action",
                         names.join(", "),
                         hold.object
                     ),
