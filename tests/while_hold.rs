@@ -210,6 +210,8 @@ struct Slippery {
     inner: SimBody,
     object: String,
     failures: Arc<AtomicU32>,
+    /// Gives a hold pose out of every arm's reach.
+    far_hold: bool,
 }
 
 impl Body for Slippery {
@@ -223,6 +225,9 @@ impl Body for Slippery {
         self.inner.destination(leaf)
     }
     fn hold_pose(&self, object: &str) -> Option<Point3<f32>> {
+        if self.far_hold {
+            return Some(Point3::new(5.0, 5.0, 5.0));
+        }
         self.inner.hold_pose(object)
     }
     fn move_to(&self, to: Point3<f32>) -> BoxFuture<'_, Result<(), BodyError>> {
@@ -250,6 +255,10 @@ impl Body for Slippery {
 
 /// A team of simulated robots whose first `failures` grasps of `object` slip.
 fn slippery_team(setup: &Setup, object: &str, failures: u32) -> Team {
+    team_of(setup, object, failures, false)
+}
+
+fn team_of(setup: &Setup, object: &str, failures: u32, far_hold: bool) -> Team {
     let shared = setup.world.clone().shared();
     let left = Arc::new(AtomicU32::new(failures));
     let mut team = Team::new(standard_rules(), standard_behaviours(setup.weights));
@@ -260,6 +269,7 @@ fn slippery_team(setup: &Setup, object: &str, failures: u32) -> Team {
                 inner: SimBody::new(shared.clone(), i),
                 object: object.to_string(),
                 failures: left.clone(),
+                far_hold,
             }),
         );
     }
@@ -465,4 +475,20 @@ async fn an_agent_never_holds_when_the_action_needs_it() {
     let setup = Setup::from_scenario(&scn, "test", None, Some(1), Metric::Grasp).unwrap();
     let err = setup.run(|t| t).await.unwrap_err();
     assert!(err.to_string().contains("only robot1 can hold a"), "{err}");
+}
+
+/// A hold pose out of reach: the holder holds where the lift left the object.
+#[tokio::test(start_paused = true)]
+async fn a_holder_that_cannot_reach_the_hold_pose_holds_where_it_is() {
+    let setup = generated("(THEN (WHILE (HOLD h) (PLACE b)) (PLACE c))", "2", 5);
+    let report = team_of(&setup, "h", 0, true)
+        .run(&setup.tree)
+        .await
+        .unwrap();
+    assert_valid(&setup.tree, &report);
+    assert_eq!(
+        attempts(&report.trace, &[0, 0]).len(),
+        1,
+        "one hold, not failed"
+    );
 }

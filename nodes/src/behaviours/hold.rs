@@ -1,9 +1,10 @@
 //! HOLD: pick an object up and keep it in place while the team works on it.
 //!
-//! Steps: the four pick steps, then `hold` (move to the hold pose), then the behaviour reports
-//! `holding` and waits — the agent stays working, and takes no other leaf — until its WHILE
-//! says the action is done; then the four put steps (to the object's destination, or back
-//! where it was).
+//! Steps: the four pick steps, then `hold` (move to the hold pose, or stay above the pick spot
+//! if the arm cannot reach it), then the behaviour reports `holding` and waits — the agent
+//! stays working, and takes no other leaf — until its WHILE says the action is done; then the
+//! four put steps (to the object's destination, or back where it was). A put that fails lets
+//! go of the object first, so that another try finds it free.
 
 use super::pick_and_place::{failed, fitness, pick, put, Weights};
 use grove_framework::runtime::{Act, Behaviour, Body, BoxFuture, Outcome};
@@ -45,9 +46,11 @@ impl Behaviour for Hold {
                 let _ = act.body.open_gripper().await;
                 return failed(e);
             }
-            let pose = act.body.hold_pose(&object).unwrap_or(start);
-            if let Err(e) = act.body.move_to(pose).await {
-                return failed(e);
+            // The hold pose, if the arm gets there; otherwise it holds the object where the
+            // lift left it (failing here would leave the object in a gripper that gave its
+            // leaf up, where nobody could pick it again).
+            if let Some(pose) = act.body.hold_pose(&object) {
+                let _ = act.body.move_to(pose).await;
             }
             act.step("hold");
             act.holding();
@@ -55,7 +58,11 @@ impl Behaviour for Hold {
             let to = act.body.destination(&act.leaf).unwrap_or(start);
             match put(&act, to).await {
                 Ok(()) => Outcome::Done,
-                Err(e) => failed(e),
+                Err(e) => {
+                    // Let go, so that whoever tries again finds the object free.
+                    let _ = act.body.open_gripper().await;
+                    failed(e)
+                }
             }
         })
     }
