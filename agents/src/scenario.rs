@@ -119,7 +119,7 @@ pub struct WeightsSpec {
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{file}: {source}")]
+    #[error("cannot read {file}")]
     Io {
         /// The file.
         file: String,
@@ -176,15 +176,10 @@ impl Scenario {
 
     /// Reads a scenario's text; `origin` names it in errors.
     pub fn from_text(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let format = |message: String| ScenarioError::Format {
+        grove_framework::task::from_json_or_yaml(text).map_err(|message| ScenarioError::Format {
             file: origin.to_string(),
             message,
-        };
-        if text.trim_start().starts_with('{') {
-            serde_json::from_str(text).map_err(|e| format(e.to_string()))
-        } else {
-            serde_saphyr::from_str(text).map_err(|e| format(e.to_string()))
-        }
+        })
     }
 
     /// The scenario's task, checked.

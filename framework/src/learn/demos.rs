@@ -120,11 +120,7 @@ impl Demonstrations {
             file: origin.to_string(),
             message,
         };
-        let parsed: DemoFile = if text.trim_start().starts_with('{') {
-            serde_json::from_str(text).map_err(|e| format(e.to_string()))?
-        } else {
-            serde_saphyr::from_str(text).map_err(|e| format(e.to_string()))?
-        };
+        let parsed: DemoFile = crate::task::from_json_or_yaml(text).map_err(format)?;
         let objects_error = |message: String| DemoError::Objects {
             file: origin.to_string(),
             message,

@@ -130,17 +130,11 @@ impl TaskFile {
 
     /// Reads a task file's text; `origin` names it in errors.
     pub fn from_text(text: &str, origin: &str) -> Result<(TaskFile, Tree), TaskFileError> {
-        let parsed: TaskFile = if text.trim_start().starts_with('{') {
-            serde_json::from_str(text).map_err(|e| TaskFileError::Format {
+        let parsed: TaskFile =
+            from_json_or_yaml(text).map_err(|message| TaskFileError::Format {
                 file: origin.to_string(),
-                message: e.to_string(),
-            })?
-        } else {
-            serde_saphyr::from_str(text).map_err(|e| TaskFileError::Format {
-                file: origin.to_string(),
-                message: e.to_string(),
-            })?
-        };
+                message,
+            })?;
         let tree = parsed.tree(origin)?;
         Ok((parsed, tree))
     }
@@ -231,6 +225,17 @@ impl NodeSpec {
                 }))
             }
         }
+    }
+}
+
+/// Reads JSON (text starting with `{`) or YAML into `T`; the error is the parser's message,
+/// with line and column. Every grove file format (tasks, scenarios, demonstrations) reads
+/// through here.
+pub fn from_json_or_yaml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    if text.trim_start().starts_with('{') {
+        serde_json::from_str(text).map_err(|e| e.to_string())
+    } else {
+        serde_saphyr::from_str(text).map_err(|e| e.to_string())
     }
 }
 

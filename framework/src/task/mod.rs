@@ -6,7 +6,7 @@ mod notation;
 mod show;
 mod tree;
 
-pub use file::{write_atomically, NodeSpec, TaskFile, TaskFileError, TreeSpec};
+pub use file::{from_json_or_yaml, write_atomically, NodeSpec, TaskFile, TaskFileError, TreeSpec};
 pub use notation::{check_goal, parse, parse_with, NotationError};
 pub use show::{to_dot, to_text};
 pub use tree::{
