@@ -81,6 +81,7 @@
 
 mod agent;
 mod behaviour;
+pub mod codec;
 mod holds;
 mod ideal;
 mod node;

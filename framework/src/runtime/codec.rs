@@ -1,0 +1,104 @@
+//! The wire form of peer messages: how a [`PeerEnvelope`] becomes bytes for a transport that
+//! crosses process boundaries (the cluster transport to come), and back.
+//!
+//! bincode 2 (the design card's choice) through its serde layer, with the standard
+//! configuration: compact, and every field of every message kept. bincode is no longer developed
+//! (3.0 is an empty release); keeping it behind these two functions means a switch to postcard
+//! touches this file alone.
+
+use super::protocol::PeerEnvelope;
+use thiserror::Error;
+
+/// Peer message bytes that could not be decoded.
+#[derive(Debug, Error)]
+#[error("a peer message could not be decoded: {0}")]
+pub struct DecodeError(String);
+
+/// Encodes a peer message for the wire.
+pub fn encode(envelope: &PeerEnvelope) -> Vec<u8> {
+    // Encoding into a Vec cannot fail for these types (no maps with unsupported keys, no
+    // unsized sequences); should it ever, an empty message decodes to an error on the far side.
+    bincode::serde::encode_to_vec(envelope, bincode::config::standard()).unwrap_or_default()
+}
+
+/// Decodes a peer message from the wire; trailing bytes are an error.
+pub fn decode(bytes: &[u8]) -> Result<PeerEnvelope, DecodeError> {
+    let (envelope, used) = bincode::serde::decode_from_slice(bytes, bincode::config::standard())
+        .map_err(|e| DecodeError(e.to_string()))?;
+    if used != bytes.len() {
+        return Err(DecodeError(format!(
+            "{} bytes left over after the message",
+            bytes.len() - used
+        )));
+    }
+    Ok(envelope)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::{AgentIx, PeerMsg, PeerSnapshot, ProposalVerdict, Stamp};
+    use crate::task::NodeId;
+
+    #[test]
+    fn every_peer_message_round_trips() {
+        let stamp = Stamp {
+            nanos: 12_500_000_000,
+            agent: "robot1".into(),
+        };
+        let messages = vec![
+            PeerMsg::Claim(stamp.clone()),
+            PeerMsg::ClaimReply {
+                stamp: stamp.clone(),
+                verdict: crate::runtime::ClaimVerdict::Busy,
+            },
+            PeerMsg::Release(stamp.clone()),
+            PeerMsg::Done,
+            PeerMsg::Holding(true),
+            PeerMsg::Propose {
+                stamp: stamp.clone(),
+                child: 2,
+            },
+            PeerMsg::ProposalReply {
+                stamp: stamp.clone(),
+                verdict: ProposalVerdict::Committed(1),
+            },
+            PeerMsg::Withdraw(stamp.clone()),
+            PeerMsg::Committed(0),
+            PeerMsg::SyncRequest,
+            PeerMsg::SyncReply(PeerSnapshot {
+                done: false,
+                claim: Some(stamp),
+                holding: true,
+                proposal: None,
+                committed: Some(3),
+            }),
+        ];
+        for msg in messages {
+            let env = PeerEnvelope {
+                from: AgentIx(3),
+                node: NodeId(41),
+                msg,
+            };
+            let bytes = encode(&env);
+            assert!(!bytes.is_empty());
+            assert_eq!(decode(&bytes).unwrap(), env);
+        }
+    }
+
+    #[test]
+    fn garbage_is_an_error_not_a_panic() {
+        assert!(decode(&[]).is_err());
+        assert!(decode(&[0xff; 7]).is_err());
+        let mut bytes = encode(&PeerEnvelope {
+            from: AgentIx(0),
+            node: NodeId(0),
+            msg: PeerMsg::Done,
+        });
+        bytes.push(0);
+        assert!(decode(&bytes)
+            .unwrap_err()
+            .to_string()
+            .contains("left over"));
+    }
+}
