@@ -912,7 +912,6 @@ fn binomial(n: usize, k: usize) -> u128 {
 mod tests {
     use super::*;
     use crate::learn::{equivalent, Language};
-    use crate::task::parse;
 
     fn learn(good: &[&[u32]], bad: &[&[u32]]) -> Result<Learned, LearnError> {
         learn_exact(&Demonstrations::new(
@@ -923,28 +922,9 @@ mod tests {
 
     #[test]
     fn figure_9_2_and_root() {
-        let learned = learn(
-            &[
-                &[0, 1, 3, 4, 5, 6],
-                &[0, 1, 2, 4, 5, 6],
-                &[0, 1, 3, 4, 6, 5],
-                &[0, 1, 2, 4, 6, 5],
-                &[4, 5, 6, 0, 1, 3],
-                &[4, 5, 6, 0, 1, 2],
-                &[4, 6, 5, 0, 1, 3],
-                &[4, 6, 5, 0, 1, 2],
-            ],
-            &[
-                &[1, 0],
-                &[5, 4, 6],
-                &[6, 4, 5],
-                &[3, 2, 1, 0],
-                &[2, 3, 1, 0],
-            ],
-        )
-        .unwrap();
-        let truth = parse("(AND (THEN 0 1 (OR 2 3)) (THEN 4 (AND 5 6)))").unwrap();
-        assert!(equivalent(&learned.tree, &truth), "{}", learned.tree);
+        let figure = crate::learn::sample::figure_9_2();
+        let learned = learn_exact(&figure.demos).unwrap();
+        assert!(equivalent(&learned.tree, &figure.truth), "{}", learned.tree);
     }
 
     #[test]
