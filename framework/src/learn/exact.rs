@@ -698,19 +698,11 @@ fn antichain(goods: &[Vec<u8>]) -> bool {
 fn components(a: Mask, goods: &[Vec<u8>]) -> Vec<Mask> {
     let mut comps: Vec<Mask> = Vec::new();
     for g in goods {
-        let mut m = mask_of(g) & a;
+        let m = mask_of(g) & a;
         if m == 0 {
             continue;
         }
-        let mut i = 0;
-        while i < comps.len() {
-            if comps[i] & m != 0 {
-                m |= comps.swap_remove(i);
-            } else {
-                i += 1;
-            }
-        }
-        comps.push(m);
+        absorb(&mut comps, m);
     }
     let covered = comps.iter().fold(0, |acc, &c| acc | c);
     for l in letters(a & !covered) {
@@ -791,22 +783,27 @@ fn consistent_pairs(a: Mask, goods: &[Vec<u8>]) -> [Mask; 64] {
     k
 }
 
+/// Adds `m` to disjoint `parts`, merging it with every part it overlaps, so the parts stay
+/// disjoint (the connected components of the sets added so far).
+fn absorb(parts: &mut Vec<Mask>, mut m: Mask) {
+    let mut i = 0;
+    while i < parts.len() {
+        if parts[i] & m != 0 {
+            m |= parts.swap_remove(i);
+        } else {
+            i += 1;
+        }
+    }
+    parts.push(m);
+}
+
 /// The AND split along the consistent-order graph's components, merged until every good
 /// touches every part; `x` is the part holding the smallest object.
 fn and_first_split(a: Mask, goods: &[Vec<u8>]) -> (Option<Mask>, [Mask; 64]) {
     let k = consistent_pairs(a, goods);
     let mut parts: Vec<Mask> = Vec::new();
     for x in letters(a) {
-        let mut m = (1u64 << x) | k[x as usize];
-        let mut i = 0;
-        while i < parts.len() {
-            if parts[i] & m != 0 {
-                m |= parts.swap_remove(i);
-            } else {
-                i += 1;
-            }
-        }
-        parts.push(m);
+        absorb(&mut parts, (1u64 << x) | k[x as usize]);
     }
     let cooccur = |p: Mask, q: Mask| {
         goods
