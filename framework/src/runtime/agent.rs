@@ -145,16 +145,7 @@ impl Actor for AgentActor {
         let mut nodes = Vec::with_capacity(cells.len());
         let mut by_actor = HashMap::with_capacity(cells.len());
         for (i, cell) in cells.into_iter().enumerate() {
-            let (actor, _) = Actor::spawn_linked(
-                None,
-                NodeActor,
-                NodeArgs {
-                    cell: cell.clone(),
-                    ctx: args.ctx.clone(),
-                },
-                myself.get_cell(),
-            )
-            .await?;
+            let actor = spawn_node(&myself, cell.clone(), args.ctx.clone()).await?;
             by_actor.insert(actor.get_id(), NodeId(i as u32));
             nodes.push(Slot {
                 cell,
@@ -355,6 +346,17 @@ impl Actor for AgentActor {
     }
 }
 
+/// Spawns a node actor over `cell`, supervised by the agent `myself`.
+async fn spawn_node(
+    myself: &ActorRef<AgentMsg>,
+    cell: CoreCell,
+    ctx: Arc<AgentContext>,
+) -> Result<ActorRef<NodeMsg>, ractor::SpawnErr> {
+    let (actor, _) =
+        Actor::spawn_linked(None, NodeActor, NodeArgs { cell, ctx }, myself.get_cell()).await?;
+    Ok(actor)
+}
+
 impl AgentState {
     fn tell(&self, node: NodeId, msg: NodeMsg) {
         if let Some(slot) = self.nodes.get(node.0 as usize) {
@@ -438,30 +440,19 @@ impl AgentState {
         error: &str,
     ) -> Result<(), ActorProcessingErr> {
         let slot = &self.nodes[id.0 as usize];
-        let path = lock(&slot.cell).path.clone();
+        let (path, index_in_parent) = {
+            let core = lock(&slot.cell);
+            (core.path.clone(), core.parent.as_ref().map(|(_, i)| *i))
+        };
         tracing::warn!(agent = %self.ctx.name, node = %path, error, "node actor failed; restarting it with its state");
         self.ctx
             .recorder
             .record(&self.ctx.name, &path, EventKind::Restarted);
-        let (actor, _) = Actor::spawn_linked(
-            None,
-            NodeActor,
-            NodeArgs {
-                cell: slot.cell.clone(),
-                ctx: self.ctx.clone(),
-            },
-            myself.get_cell(),
-        )
-        .await?;
+        let actor = spawn_node(myself, slot.cell.clone(), self.ctx.clone()).await?;
         self.by_actor.insert(actor.get_id(), id);
         self.nodes[id.0 as usize].actor = actor.clone();
         let slot = &self.nodes[id.0 as usize];
-        if let Some(p) = slot.parent {
-            let index = self.nodes[p.0 as usize]
-                .children
-                .iter()
-                .position(|c| *c == id)
-                .unwrap_or(0);
+        if let (Some(p), Some(index)) = (slot.parent, index_in_parent) {
             self.tell(
                 p,
                 NodeMsg::Rewire {
