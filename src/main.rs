@@ -38,6 +38,8 @@ enum Command {
     Learn(commands::learn::Args),
     /// Run a task many times in random worlds and count the order objects were grabbed in.
     Trials(commands::trials::Args),
+    /// Random trees, teams and faults on purpose, each run judged by the independent checker.
+    Chaos(commands::chaos::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),
         Command::Trials(args) => commands::trials::run(args),
+        Command::Chaos(args) => commands::chaos::run(args),
     };
     match result {
         Ok(code) => code,

@@ -2,8 +2,8 @@
 //! its first attempt at every leaf, and a custom goal kind — and the checker still passes.
 
 use grove_framework::runtime::{
-    Act, Behaviour, BehaviourBook, Body, BoxFuture, Delays, GoalRule, GoalView, IdealBody, Outcome,
-    Team,
+    Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Delays, GoalRule, GoalView,
+    IdealBody, Outcome, Team,
 };
 use grove_framework::task::{parse_with, GoalKind, Leaf};
 use grove_framework::verify;
@@ -30,10 +30,9 @@ impl Behaviour for FlakyOnce {
         Box::pin(async move {
             tokio::time::sleep(Duration::from_secs(2)).await;
             if first {
-                Outcome::Failed {
-                    reason: "slipped".into(),
-                    grasp: true,
-                }
+                Outcome::failed(BodyError::GraspFailed {
+                    object: "it".into(),
+                })
             } else {
                 Outcome::Done
             }

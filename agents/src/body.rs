@@ -234,4 +234,9 @@ impl Body for SimBody {
             Ok(())
         })
     }
+
+    /// The robot died: its gripper lets go at once, and what it held rests where it is.
+    fn halt(&self) {
+        lock(&self.world).release(self.robot);
+    }
 }

@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod body;
+pub mod chaos;
 pub mod compare;
 pub mod grasp;
 pub mod profile;

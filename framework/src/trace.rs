@@ -94,6 +94,16 @@ pub enum EventKind {
     },
     /// A node actor failed and was restarted by its agent, with its state.
     Restarted,
+    /// The agent's own actor failed and was restarted by the team, with its state (path `[]`).
+    AgentRestarted,
+    /// The agent died (killed, or failed past its restart limit) and never comes back; an
+    /// attempt it had open ends unfinished (path `[]`).
+    Dead {
+        /// Why: `killed`, or the failure that exceeded its restart limit.
+        reason: String,
+    },
+    /// The agent joined the team late (path `[]`).
+    Joined,
 }
 
 impl Event {
@@ -125,6 +135,16 @@ impl Event {
             }
             EventKind::Restarted => {
                 m.insert("event".into(), json!("restarted"));
+            }
+            EventKind::AgentRestarted => {
+                m.insert("event".into(), json!("agent_restarted"));
+            }
+            EventKind::Dead { reason } => {
+                m.insert("event".into(), json!("dead"));
+                m.insert("reason".into(), json!(reason));
+            }
+            EventKind::Joined => {
+                m.insert("event".into(), json!("joined"));
             }
         }
         Value::Object(m)
@@ -163,6 +183,11 @@ impl Event {
                     outcome: s("outcome")?,
                 },
                 "restarted" => EventKind::Restarted,
+                "agent_restarted" => EventKind::AgentRestarted,
+                "dead" => EventKind::Dead {
+                    reason: s("reason").unwrap_or_default(),
+                },
+                "joined" => EventKind::Joined,
                 _ => return None,
             }
         };

@@ -41,5 +41,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         diagram: Some(args.diagram),
         realtime: false,
         max_delay: None,
+        drop: None,
+        duplicate: None,
+        node_panics: None,
+        kill: Vec::new(),
+        late: Vec::new(),
     })
 }

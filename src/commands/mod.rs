@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod chaos;
 pub mod compare_metrics;
 pub mod demo;
 pub mod learn;

@@ -3,7 +3,9 @@
 use anyhow::Context;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
 use grove_framework::picture;
-use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, RunReport};
+use grove_framework::runtime::{
+    block_on_realtime, block_on_virtual, Delays, LinkFaults, RunReport,
+};
 use grove_framework::task::{write_atomically, Tree};
 use grove_framework::trace::Event;
 use std::io::Write;
@@ -49,6 +51,52 @@ pub struct Args {
     /// Delay each peer message by a seeded random time up to this many milliseconds.
     #[arg(long, value_name = "MS")]
     pub max_delay: Option<u64>,
+    /// Lose each peer message with this probability (seeded); the gateways resend.
+    #[arg(long, value_name = "P", value_parser = probability)]
+    pub drop: Option<f64>,
+    /// Deliver each peer message twice with this probability (seeded).
+    #[arg(long, value_name = "P", value_parser = probability)]
+    pub duplicate: Option<f64>,
+    /// Make each message a node actor handles fail it with this probability (seeded).
+    #[arg(long, value_name = "P", value_parser = probability)]
+    pub node_panics: Option<f64>,
+    /// Kill an agent at a virtual time, e.g. `robot2@12.5`; it never comes back (repeatable).
+    #[arg(long, value_name = "NAME@T", value_parser = agent_at)]
+    pub kill: Vec<(String, f64)>,
+    /// Let an agent join the team only at a virtual time, e.g. `robot3@10` (repeatable).
+    #[arg(long, value_name = "NAME@T", value_parser = agent_at)]
+    pub late: Vec<(String, f64)>,
+}
+
+/// Reads a probability: a number from 0 to 1.
+pub fn probability(s: &str) -> Result<f64, String> {
+    let p: f64 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number; give a probability from 0 to 1"))?;
+    if (0.0..=1.0).contains(&p) {
+        Ok(p)
+    } else {
+        Err(format!(
+            "{s} is not a probability; give a number from 0 to 1"
+        ))
+    }
+}
+
+/// Reads `NAME@T`: an agent's name and a virtual time in seconds.
+pub fn agent_at(s: &str) -> Result<(String, f64), String> {
+    let (name, t) = s
+        .rsplit_once('@')
+        .ok_or_else(|| format!("`{s}`: write the agent's name and a time, as `robot2@12.5`"))?;
+    let t: f64 = t
+        .parse()
+        .map_err(|_| format!("`{s}`: `{t}` is not a time in seconds"))?;
+    if name.is_empty() {
+        return Err(format!("`{s}`: the agent's name is missing before `@`"));
+    }
+    if !t.is_finite() || !(0.0..=1e9).contains(&t) {
+        return Err(format!("`{s}`: the time must be between 0 and 1e9 seconds"));
+    }
+    Ok((name.to_string(), t))
 }
 
 /// The allocation metric, on the command line.
@@ -113,6 +161,14 @@ fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
     let json = args.json;
     let seed = args.seed.unwrap_or(1);
     let max_delay = args.max_delay;
+    let faults = LinkFaults {
+        drop: args.drop.unwrap_or(0.0),
+        duplicate: args.duplicate.unwrap_or(0.0),
+        seed,
+    };
+    let node_panics = args.node_panics.unwrap_or(0.0);
+    let kills = args.kill.clone();
+    let lates = args.late.clone();
     let job = async move {
         setup
             .run(|mut team| {
@@ -128,6 +184,13 @@ fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
                         max: Duration::from_millis(ms),
                         seed,
                     });
+                }
+                team = team.link_faults(faults).node_panics(node_panics, seed);
+                for (name, t) in kills {
+                    team = team.kill(name, Duration::from_secs_f64(t));
+                }
+                for (name, t) in lates {
+                    team = team.late(name, Duration::from_secs_f64(t));
                 }
                 team
             })
@@ -161,6 +224,12 @@ fn finish(setup: &Setup, report: &RunReport, args: &Args) -> anyhow::Result<Exit
     }
     if report.completed {
         Ok(ExitCode::SUCCESS)
+    } else if let Some(stall) = &report.stall {
+        eprintln!(
+            "grove: the task cannot be finished (at {:.1} virtual seconds): {stall}",
+            report.makespan
+        );
+        Ok(ExitCode::FAILURE)
     } else {
         eprintln!(
             "grove: the task was not finished after {:.1} virtual seconds",

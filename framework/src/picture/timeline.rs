@@ -102,6 +102,12 @@ pub fn timeline_text(trace: &Trace) -> String {
                     format!("restarted {}", label(&labels)),
                 );
             }
+            EventKind::AgentRestarted => line(&mut out, e.t, agent, "restarted".into()),
+            EventKind::Dead { reason } => {
+                working.retain(|(a, _)| *a != agent);
+                line(&mut out, e.t, agent, format!("dies ({reason})"));
+            }
+            EventKind::Joined => line(&mut out, e.t, agent, "joins the team".into()),
             EventKind::Step { .. } | EventKind::Claim { .. } => {}
         }
     }

@@ -1,6 +1,6 @@
 //! The agent actor: one per team member. It supervises its node actors (restarting a failed
-//! one over its kept state), owns the arm (at most one behaviour at a time), and routes peer
-//! messages to its nodes.
+//! one over its kept state, within a restart limit), owns the arm (at most one behaviour at a
+//! time), and routes peer messages and peer liveness news to its nodes.
 //!
 //! The arm's cycle, driven only by messages:
 //!
@@ -9,21 +9,26 @@
 //!   ^                |  no leaf               | refused                     | lost         |
 //!   +----------------+------------------------+-----------------------------+--------------+
 //! ```
+//!
+//! Everything the agent must not lose lives in an [`AgentCell`] that the team supervisor keeps:
+//! when the agent's own actor fails, the team spawns a new one over the same cell, which
+//! respawns every node actor over its kept state, has each resynchronise, and picks the arm's
+//! cycle up where it was (a behaviour under way carries on; its end, reported while the actor
+//! was down, is found in the cell).
 
-use super::behaviour::{Act, BehaviourBook, Outcome};
-use super::holds::{kept_hold, kept_holds};
-use super::node::{
-    lock, AgentContext, CoreCell, GoalCore, LeafChild, LeafCore, NodeActor, NodeArgs, NodeCore,
-    Role,
-};
-use super::protocol::{AgentIx, AgentMsg, NodeMsg};
-use super::rules::RuleBook;
-use crate::task::{Node, NodeId, Tree};
+use super::behaviour::{Act, Failure, Outcome};
+use super::context::AgentContext;
+use super::node::{lock, CoreCell, NodeActor, NodeArgs, NodeCore, RoleState};
+use super::protocol::{AgentMsg, LeafMsg, NodeMsg};
+use super::supervise::{RestartLimit, RestartLog};
+use super::team::TeamMsg;
+use crate::task::NodeId;
 use crate::trace::EventKind;
 use ractor::{Actor, ActorId, ActorProcessingErr, ActorRef, SupervisionEvent};
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
-use tokio::sync::{mpsc, watch};
+use std::sync::{Arc, Mutex, MutexGuard};
+use tokio::sync::watch;
+use tokio::task::AbortHandle;
 
 /// Consecutive refused acquisitions after which an agent stops retrying until woken: a guard
 /// against a livelock that the protocol should never produce.
@@ -31,23 +36,25 @@ const FUTILE_LIMIT: u32 = 10_000;
 
 pub(crate) struct AgentActor;
 
+/// What an agent actor is spawned with: its context, its kept state, and its team.
 pub(crate) struct AgentArgs {
     pub ctx: Arc<AgentContext>,
-    pub tree: Arc<Tree>,
-    pub rules: RuleBook,
-    pub behaviours: BehaviourBook,
-    pub done: mpsc::UnboundedSender<AgentIx>,
+    pub cell: AgentCell,
+    pub team: ActorRef<TeamMsg>,
+    /// Node restarts allowed before the agent gives up (and fails to its team).
+    pub limit: RestartLimit,
+    /// The agent joins a team already at work: its nodes ask their peers what they know.
+    pub late: bool,
 }
 
-struct Slot {
-    cell: CoreCell,
-    actor: ActorRef<NodeMsg>,
-    parent: Option<NodeId>,
-    children: Vec<NodeId>,
+pub(crate) struct Slot {
+    pub cell: CoreCell,
+    pub actor: Option<ActorRef<NodeMsg>>,
 }
 
+/// Where the arm stands.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Arm {
+pub(crate) enum Arm {
     Idle,
     Deciding { round: u64 },
     Acquiring { acq: u64, leaf: NodeId },
@@ -55,126 +62,56 @@ enum Arm {
     Working { leaf: NodeId },
 }
 
-pub(crate) struct AgentState {
-    ctx: Arc<AgentContext>,
-    nodes: Vec<Slot>,
+/// An agent's kept state.
+pub(crate) struct AgentCore {
+    pub nodes: Vec<Slot>,
     by_actor: HashMap<ActorId, NodeId>,
-    arm: Arm,
+    pub arm: Arm,
     round: u64,
     acq: u64,
     dirty: bool,
     futile: u32,
     release: Option<watch::Sender<bool>>,
     /// The behaviour being carried out has started holding (HOLD).
-    held: bool,
+    pub held: bool,
     /// The last behaviour that ended, and how: repeated to its leaf if the leaf's actor fails
     /// before it hears.
     ended: Option<(NodeId, Outcome)>,
-    done: mpsc::UnboundedSender<AgentIx>,
+    /// Written by the running behaviour before it tells the agent, so an end or a hold told
+    /// while the agent's actor was down is not lost.
+    unreported_end: Option<(NodeId, Outcome)>,
+    unreported_hold: Option<NodeId>,
+    /// The running behaviour, to stop it if the agent dies.
+    task: Option<AbortHandle>,
     root_done: bool,
+    restarts: RestartLog,
+    /// How many actors this agent has had (more than one: it was restarted).
+    incarnation: u32,
 }
 
-impl Actor for AgentActor {
-    type Msg = AgentMsg;
-    type State = AgentState;
-    type Arguments = AgentArgs;
+/// The cell holding an agent's kept state.
+pub(crate) type AgentCell = Arc<Mutex<AgentCore>>;
 
-    async fn pre_start(
-        &self,
-        myself: ActorRef<AgentMsg>,
-        args: AgentArgs,
-    ) -> Result<AgentState, ActorProcessingErr> {
-        let flat = args.tree.nodes();
-        let index: HashMap<&crate::task::Path, usize> =
-            flat.iter().enumerate().map(|(i, (p, _))| (p, i)).collect();
-        let kept = kept_holds(&args.tree, &args.rules, &args.behaviours);
-        let mut cells = Vec::with_capacity(flat.len());
-        let mut parents = Vec::with_capacity(flat.len());
-        let mut kids = Vec::with_capacity(flat.len());
-        for (i, (path, node)) in flat.iter().enumerate() {
-            let role = match node {
-                Node::Goal(goal) => {
-                    let rule = args.rules.get(&goal.kind).cloned().ok_or_else(|| {
-                        format!("no rule for goal kind {} at {path}", goal.kind.head())
-                    })?;
-                    let kept = kept_hold(node, &args.rules, &args.behaviours);
-                    let holds = (0..goal.children.len()).map(|c| Some(c) == kept).collect();
-                    let mut core = GoalCore::new(rule, holds);
-                    for (c, child) in goal.children.iter().enumerate() {
-                        if let Some(leaf) = child.as_leaf() {
-                            core.leaves[c] = Some(LeafChild {
-                                id: NodeId(index.get(&path.child(c)).copied().unwrap_or(0) as u32),
-                                leaf: leaf.clone(),
-                                behaviour: args.behaviours.for_leaf(leaf).clone(),
-                            });
-                        }
-                    }
-                    Role::Goal(core)
-                }
-                Node::Leaf(leaf) => {
-                    let behaviour = args.behaviours.for_leaf(leaf).clone();
-                    let mut core = LeafCore::new(leaf.clone(), behaviour);
-                    // A HOLD that no WHILE keeps is released as soon as it holds: it picks the
-                    // object up, holds it a moment and puts it down, like any leaf.
-                    core.release_requested = core.behaviour.holds() && !kept.contains(path);
-                    Role::Leaf(core)
-                }
-            };
-            cells.push(Arc::new(Mutex::new(NodeCore {
-                id: NodeId(i as u32),
-                path: path.clone(),
-                label: node.label(),
-                parent: None,
-                agent: Some(myself.clone()),
-                active: false,
-                shown: None,
-                reported: None,
-                role,
-            })));
-            let parent = (!path.0.is_empty()).then(|| {
-                let pp = crate::task::Path(path.0[..path.0.len() - 1].to_vec());
-                NodeId(index.get(&pp).copied().unwrap_or(0) as u32)
-            });
-            parents.push(parent);
-            kids.push(
-                (0..node.children().len())
-                    .map(|c| NodeId(index.get(&path.child(c)).copied().unwrap_or(0) as u32))
-                    .collect::<Vec<_>>(),
-            );
-        }
-        let mut nodes = Vec::with_capacity(cells.len());
-        let mut by_actor = HashMap::with_capacity(cells.len());
-        for (i, cell) in cells.into_iter().enumerate() {
-            let actor = spawn_node(&myself, cell.clone(), args.ctx.clone()).await?;
-            by_actor.insert(actor.get_id(), NodeId(i as u32));
-            nodes.push(Slot {
-                cell,
-                actor,
-                parent: parents[i],
-                children: kids[i].clone(),
-            });
-        }
-        // Wire parents and children before any message flows.
-        for slot in &nodes {
-            let mut core = lock(&slot.cell);
-            if let Some(p) = slot.parent {
-                let index = nodes[p.0 as usize]
-                    .children
-                    .iter()
-                    .position(|c| *c == core.id)
-                    .unwrap_or(0);
-                core.parent = Some((nodes[p.0 as usize].actor.clone(), index));
-            }
-            if let Role::Goal(g) = &mut core.role {
-                for (c, id) in slot.children.iter().enumerate() {
-                    g.children[c] = Some(nodes[id.0 as usize].actor.clone());
-                }
-            }
-        }
-        Ok(AgentState {
-            ctx: args.ctx,
+/// Locks an agent's cell (a poisoned one holds the state as the failed actor left it).
+pub(crate) fn lock_agent(cell: &AgentCell) -> MutexGuard<'_, AgentCore> {
+    cell.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+impl AgentCore {
+    /// A new agent's state: one node cell per node of the plan, no actors yet.
+    pub fn new(ctx: &AgentContext) -> AgentCell {
+        let nodes = ctx
+            .plan
+            .nodes
+            .iter()
+            .map(|p| Slot {
+                cell: Arc::new(Mutex::new(NodeCore::new(p))),
+                actor: None,
+            })
+            .collect();
+        Arc::new(Mutex::new(AgentCore {
             nodes,
-            by_actor,
+            by_actor: HashMap::new(),
             arm: Arm::Idle,
             round: 0,
             acq: 0,
@@ -183,149 +120,328 @@ impl Actor for AgentActor {
             release: None,
             held: false,
             ended: None,
-            done: args.done,
+            unreported_end: None,
+            unreported_hold: None,
+            task: None,
             root_done: false,
+            restarts: RestartLog::default(),
+            incarnation: 0,
+        }))
+    }
+
+    /// Stops every node actor and the running behaviour (the agent died, or its actor failed
+    /// and is about to be respawned).
+    pub fn stop_actors(&mut self, behaviour_too: bool) {
+        for slot in &mut self.nodes {
+            if let Some(a) = slot.actor.take() {
+                a.stop(None);
+            }
+        }
+        self.by_actor.clear();
+        if behaviour_too {
+            if let Some(t) = self.task.take() {
+                t.abort();
+            }
+        }
+    }
+
+    /// Whether the agent can make no progress by itself: its arm is idle, or holding for a team
+    /// that has to act.
+    pub fn quiet(&self) -> bool {
+        match self.arm {
+            Arm::Idle => true,
+            Arm::Working { .. } => self.held,
+            _ => false,
+        }
+    }
+
+    fn tell(&self, node: NodeId, msg: NodeMsg) {
+        if let Some(Some(actor)) = self.nodes.get(node.0 as usize).map(|s| &s.actor) {
+            let _ = actor.cast(msg);
+        }
+    }
+
+    fn tell_all(&self, msg: impl Fn() -> NodeMsg) {
+        for slot in &self.nodes {
+            if let Some(a) = &slot.actor {
+                let _ = a.cast(msg());
+            }
+        }
+    }
+
+    /// Starts a decision round: the root asks its active subtrees for their best leaf.
+    fn decide(&mut self) {
+        if self.root_done || self.nodes.is_empty() {
+            self.arm = Arm::Idle;
+            return;
+        }
+        self.round += 1;
+        self.dirty = false;
+        self.arm = Arm::Deciding { round: self.round };
+        self.tell(NodeId(0), NodeMsg::Bid { round: self.round });
+    }
+
+    /// An acquisition or claim was refused: decide again (the refusal changed what the nodes
+    /// know), unless refusals keep coming without progress.
+    fn refused(&mut self, ctx: &AgentContext) {
+        self.futile += 1;
+        self.arm = Arm::Idle;
+        if self.futile < FUTILE_LIMIT {
+            self.decide();
+        } else {
+            tracing::error!(agent = %ctx.name, "{FUTILE_LIMIT} refusals in a row; waiting for news");
+            self.futile = 0;
+        }
+    }
+}
+
+impl Actor for AgentActor {
+    type Msg = AgentMsg;
+    type State = AgentHandle;
+    type Arguments = AgentArgs;
+
+    async fn pre_start(
+        &self,
+        myself: ActorRef<AgentMsg>,
+        args: AgentArgs,
+    ) -> Result<AgentHandle, ActorProcessingErr> {
+        let restart = {
+            let mut core = lock_agent(&args.cell);
+            core.incarnation += 1;
+            core.incarnation > 1
+        };
+        let cells: Vec<CoreCell> = lock_agent(&args.cell)
+            .nodes
+            .iter()
+            .map(|s| s.cell.clone())
+            .collect();
+        let mut actors = Vec::with_capacity(cells.len());
+        for cell in cells {
+            actors.push(spawn_node(&myself, cell, args.ctx.clone()).await?);
+        }
+        {
+            let mut core = lock_agent(&args.cell);
+            core.by_actor.clear();
+            for (i, actor) in actors.iter().enumerate() {
+                core.by_actor.insert(actor.get_id(), NodeId(i as u32));
+                core.nodes[i].actor = Some(actor.clone());
+            }
+            // Wire parents and children before any message flows.
+            for (i, slot) in core.nodes.iter().enumerate() {
+                let plan = args.ctx.plan.node(NodeId(i as u32));
+                let mut node = lock(&slot.cell);
+                node.parent = plan.parent.map(|(p, _)| actors[p.0 as usize].clone());
+                if let RoleState::Goal(g) = &mut node.role {
+                    for (c, id) in plan.children.iter().enumerate() {
+                        g.children[c] = Some(actors[id.0 as usize].clone());
+                    }
+                }
+            }
+        }
+        // Who is in the team now: news of arrivals and deaths before this actor was there to
+        // hear them (or while it was down) is in the gateway.
+        args.ctx.holds.set_live(&args.ctx.gateway.live_peers());
+        args.ctx.agent.set(myself.clone());
+        Ok(AgentHandle {
+            ctx: args.ctx,
+            cell: args.cell,
+            team: args.team,
+            limit: args.limit,
+            late: args.late,
+            restart,
         })
     }
 
     async fn post_start(
         &self,
-        _myself: ActorRef<AgentMsg>,
-        state: &mut AgentState,
+        myself: ActorRef<AgentMsg>,
+        state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
-        if let Some(root) = state.nodes.first() {
-            let _ = root.actor.cast(NodeMsg::Activation(true));
+        let mut core = lock_agent(&state.cell);
+        if state.restart {
+            // Every node lost its mailbox: each asks around. Then the arm picks up.
+            core.tell_all(|| NodeMsg::Resync);
+            match core.arm {
+                Arm::Idle | Arm::Deciding { .. } => core.decide(),
+                Arm::Acquiring { acq, leaf } => {
+                    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Abandon { acq }));
+                    core.decide();
+                }
+                Arm::Claiming { acq, leaf } => {
+                    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Settled { acq }))
+                }
+                Arm::Working { .. } => {}
+            }
+            if let Some(leaf) = core.unreported_hold {
+                let _ = myself.cast(AgentMsg::Holding { leaf });
+            }
+            if let Some((leaf, _)) = &core.unreported_end {
+                let _ = myself.cast(AgentMsg::BehaviourEnded { leaf: *leaf });
+            }
+            if core.root_done {
+                let _ = state.team.cast(TeamMsg::RootDone(state.ctx.ix));
+            }
+        } else {
+            if state.late {
+                core.tell_all(|| NodeMsg::Resync);
+            }
+            core.tell(NodeId(0), NodeMsg::Activation(true));
         }
         Ok(())
     }
 
     async fn post_stop(
         &self,
-        myself: ActorRef<AgentMsg>,
-        _state: &mut AgentState,
+        _myself: ActorRef<AgentMsg>,
+        state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
-        myself.stop_children(None);
+        // The node actors go with the agent's actor (a next incarnation spawns new ones over
+        // their cells); a behaviour under way carries on unless the team stops it.
+        lock_agent(&state.cell).stop_actors(false);
         Ok(())
     }
 
     async fn handle(
         &self,
-        myself: ActorRef<AgentMsg>,
+        _myself: ActorRef<AgentMsg>,
         msg: AgentMsg,
-        state: &mut AgentState,
+        state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
+        let ctx = state.ctx.clone();
+        let mut core = lock_agent(&state.cell);
         match msg {
             AgentMsg::Wake => {
-                if state.arm == Arm::Idle {
-                    state.decide();
+                if core.arm == Arm::Idle {
+                    core.decide();
                 } else {
-                    state.dirty = true;
+                    core.dirty = true;
                 }
             }
             AgentMsg::RoundResult { round, offer } => {
-                if state.arm != (Arm::Deciding { round }) {
+                if core.arm != (Arm::Deciding { round }) {
                     return Ok(());
                 }
                 match offer {
                     Some(offer) => {
-                        state.acq += 1;
-                        let acq = state.acq;
-                        state.arm = Arm::Acquiring {
+                        core.acq += 1;
+                        let acq = core.acq;
+                        core.arm = Arm::Acquiring {
                             acq,
                             leaf: offer.leaf,
                         };
-                        state.tell(offer.leaf, NodeMsg::Start { acq });
+                        core.tell(offer.leaf, NodeMsg::Leaf(LeafMsg::Start { acq }));
                     }
                     None => {
-                        state.arm = Arm::Idle;
-                        if state.dirty {
-                            state.decide();
+                        core.arm = Arm::Idle;
+                        if core.dirty {
+                            core.decide();
                         }
                     }
                 }
             }
             AgentMsg::Acquired { acq } => {
-                if let Arm::Acquiring { acq: a, leaf } = state.arm {
+                if let Arm::Acquiring { acq: a, leaf } = core.arm {
                     if a == acq {
-                        state.arm = Arm::Claiming { acq, leaf };
-                        state.tell(leaf, NodeMsg::Claim { acq });
+                        core.arm = Arm::Claiming { acq, leaf };
+                        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Claim { acq }));
                     }
                 }
             }
             AgentMsg::AcquireFailed { acq } => {
-                if let Arm::Acquiring { acq: a, leaf } = state.arm {
+                if let Arm::Acquiring { acq: a, leaf } = core.arm {
                     if a == acq {
-                        state.tell(leaf, NodeMsg::Abandon { acq });
-                        state.refused();
+                        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Abandon { acq }));
+                        core.refused(&ctx);
                     }
                 }
             }
             AgentMsg::ClaimSettled { acq, won } => {
-                if let Arm::Claiming { acq: a, leaf } = state.arm {
+                if let Arm::Claiming { acq: a, leaf } = core.arm {
                     if a == acq {
                         if won {
-                            state.futile = 0;
-                            state.perform(&myself, leaf);
+                            core.futile = 0;
+                            perform(&mut core, &state.cell, &ctx, leaf);
                         } else {
-                            state.refused();
+                            core.refused(&ctx);
                         }
                     }
                 }
             }
-            AgentMsg::BehaviourEnded { leaf, outcome } => {
-                if let Outcome::Failed { reason, grasp } = &outcome {
-                    let path = lock(&state.nodes[leaf.0 as usize].cell).path.clone();
-                    let kind = if *grasp {
+            AgentMsg::BehaviourEnded { leaf } => {
+                let Some((l, outcome)) = core.unreported_end.take_if(|(l, _)| *l == leaf) else {
+                    return Ok(());
+                };
+                if core.arm != (Arm::Working { leaf: l }) {
+                    return Ok(());
+                }
+                if let Outcome::Failed(why) = &outcome {
+                    let kind = if why.is_grasp() {
                         EventKind::GraspFailed
                     } else {
                         EventKind::BehaviourFailed {
-                            reason: reason.clone(),
+                            reason: why.to_string(),
                         }
                     };
-                    state.ctx.recorder.record(&state.ctx.name, &path, kind);
+                    ctx.recorder
+                        .record(&ctx.name, &ctx.plan.node(leaf).path, kind);
                 }
-                state.tell(leaf, NodeMsg::Finished(outcome.clone()));
-                state.ended = Some((leaf, outcome));
-                state.held = false;
-                state.release = None;
-                state.arm = Arm::Idle;
-                state.decide();
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
+                core.ended = Some((leaf, outcome));
+                core.held = false;
+                core.release = None;
+                core.task = None;
+                core.unreported_hold = None;
+                core.arm = Arm::Idle;
+                core.decide();
             }
             AgentMsg::Step { leaf, step } => {
-                let path = lock(&state.nodes[leaf.0 as usize].cell).path.clone();
-                state
-                    .ctx
-                    .recorder
-                    .record(&state.ctx.name, &path, EventKind::Step { step });
+                ctx.recorder.record(
+                    &ctx.name,
+                    &ctx.plan.node(leaf).path,
+                    EventKind::Step { step },
+                );
             }
             AgentMsg::Holding { leaf } => {
-                if state.arm == (Arm::Working { leaf }) {
-                    state.held = true;
-                    state.tell(leaf, NodeMsg::HoldStarted);
+                if core.arm == (Arm::Working { leaf }) && !core.held {
+                    core.held = true;
+                    core.tell(leaf, NodeMsg::Leaf(LeafMsg::HoldStarted));
                 }
             }
             AgentMsg::ReleaseHold { leaf } => {
-                if state.arm == (Arm::Working { leaf }) {
-                    if let Some(tx) = &state.release {
+                if core.arm == (Arm::Working { leaf }) {
+                    if let Some(tx) = &core.release {
                         let _ = tx.send(true);
                     }
                 }
             }
             AgentMsg::RootDone => {
-                if !state.root_done {
-                    state.root_done = true;
-                    let _ = state.done.send(state.ctx.ix);
+                if !core.root_done {
+                    core.root_done = true;
+                    let _ = state.team.cast(TeamMsg::RootDone(ctx.ix));
                 }
             }
             AgentMsg::Peer(env) => {
-                if let Some(slot) = state.nodes.get(env.node.0 as usize) {
-                    let _ = slot.actor.cast(NodeMsg::Peer {
+                core.tell(
+                    env.node,
+                    NodeMsg::Peer {
                         from: env.from,
                         msg: env.msg,
-                    });
+                    },
+                );
+            }
+            AgentMsg::PeerGone(peer) => {
+                ctx.holds.set_present(peer, false);
+                core.tell_all(|| NodeMsg::PeerGone(peer));
+                if core.arm == Arm::Idle {
+                    core.decide();
                 }
             }
-            AgentMsg::InjectFault { node } => state.tell(node, NodeMsg::Fault),
+            AgentMsg::PeerJoined(peer) => {
+                ctx.holds.set_present(peer, true);
+                core.tell_all(|| NodeMsg::PeerJoined(peer));
+            }
+            AgentMsg::InjectFault { node } => core.tell(node, NodeMsg::Fault),
+            AgentMsg::Fail => return Err("injected agent fault".into()),
         }
         Ok(())
     }
@@ -334,16 +450,40 @@ impl Actor for AgentActor {
         &self,
         myself: ActorRef<AgentMsg>,
         event: SupervisionEvent,
-        state: &mut AgentState,
+        state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
         if let SupervisionEvent::ActorFailed(cell, error) = event {
-            let Some(id) = state.by_actor.remove(&cell.get_id()) else {
-                return Ok(());
+            let id = {
+                let mut core = lock_agent(&state.cell);
+                let Some(id) = core.by_actor.remove(&cell.get_id()) else {
+                    return Ok(());
+                };
+                let now = tokio::time::Instant::now();
+                if !core.restarts.allow(now, &state.limit) {
+                    let path = &state.ctx.plan.node(id).path;
+                    return Err(format!(
+                        "node {path} failed {} times within {:?}, the last time with: {error}",
+                        state.limit.max + 1,
+                        state.limit.within
+                    )
+                    .into());
+                }
+                id
             };
-            state.restart(&myself, id, &error.to_string()).await?;
+            restart_node(&myself, state, id, &error.to_string()).await?;
         }
         Ok(())
     }
+}
+
+/// The agent actor's state: its context, its kept cell, and how to reach its team.
+pub(crate) struct AgentHandle {
+    ctx: Arc<AgentContext>,
+    cell: AgentCell,
+    team: ActorRef<TeamMsg>,
+    limit: RestartLimit,
+    late: bool,
+    restart: bool,
 }
 
 /// Spawns a node actor over `cell`, supervised by the agent `myself`.
@@ -357,142 +497,132 @@ async fn spawn_node(
     Ok(actor)
 }
 
-impl AgentState {
-    fn tell(&self, node: NodeId, msg: NodeMsg) {
-        if let Some(slot) = self.nodes.get(node.0 as usize) {
-            let _ = slot.actor.cast(msg);
-        }
-    }
-
-    /// Starts a decision round: the root asks its active subtrees for their best leaf.
-    fn decide(&mut self) {
-        if self.root_done || self.nodes.is_empty() {
-            self.arm = Arm::Idle;
-            return;
-        }
-        self.round += 1;
-        self.dirty = false;
-        self.arm = Arm::Deciding { round: self.round };
-        let _ = self.nodes[0].actor.cast(NodeMsg::Bid { round: self.round });
-    }
-
-    /// An acquisition or claim was refused: decide again (the refusal changed what the nodes
-    /// know), unless refusals keep coming without progress.
-    fn refused(&mut self) {
-        self.futile += 1;
-        self.arm = Arm::Idle;
-        if self.futile < FUTILE_LIMIT {
-            self.decide();
-        } else {
-            tracing::error!(agent = %self.ctx.name, "{FUTILE_LIMIT} refusals in a row; waiting for news");
-            self.futile = 0;
-        }
-    }
-
-    fn perform(&mut self, myself: &ActorRef<AgentMsg>, leaf: NodeId) {
-        let (leaf_data, behaviour, path) = {
-            let core = lock(&self.nodes[leaf.0 as usize].cell);
-            match &core.role {
-                Role::Leaf(l) => (l.leaf.clone(), l.behaviour.clone(), core.path.clone()),
-                Role::Goal(_) => return,
-            }
-        };
-        self.arm = Arm::Working { leaf };
-        self.held = false;
-        let (tx, rx) = watch::channel(false);
-        self.release = Some(tx);
-        let recorder = self.ctx.recorder.clone();
-        let name = self.ctx.name.clone();
-        let steps = Arc::new(move |step: &str| {
-            recorder.record(
-                &name,
-                &path,
+/// Starts the behaviour of `leaf` on the arm.
+fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf: NodeId) {
+    let plan = ctx.plan.node(leaf);
+    let super::node::plan::PlanKind::Leaf {
+        leaf: leaf_data,
+        behaviour,
+        ..
+    } = &plan.kind
+    else {
+        return;
+    };
+    core.arm = Arm::Working { leaf };
+    core.held = false;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    let (tx, rx) = watch::channel(false);
+    core.release = Some(tx);
+    let steps = {
+        let ctx = ctx.clone();
+        Arc::new(move |step: &str| {
+            ctx.recorder.record(
+                &ctx.name,
+                &ctx.plan.node(leaf).path,
                 EventKind::Step {
                     step: step.to_string(),
                 },
             );
-        });
-        let me = myself.clone();
-        let holding = Arc::new(move || {
-            let _ = me.cast(AgentMsg::Holding { leaf });
-        });
-        let act = Act::new(leaf_data, self.ctx.body.clone(), steps, holding, rx);
-        let job = behaviour.perform(act);
-        let me = myself.clone();
-        tokio::spawn(async move {
-            let outcome = match tokio::spawn(job).await {
-                Ok(outcome) => outcome,
-                Err(e) => Outcome::Failed {
-                    reason: format!("the behaviour panicked: {e}"),
-                    grasp: false,
-                },
-            };
-            let _ = me.cast(AgentMsg::BehaviourEnded { leaf, outcome });
-        });
-    }
-
-    /// Restarts the failed actor of node `id` over its kept state, rewires its neighbours to
-    /// the new actor, and has it resynchronise.
-    async fn restart(
-        &mut self,
-        myself: &ActorRef<AgentMsg>,
-        id: NodeId,
-        error: &str,
-    ) -> Result<(), ActorProcessingErr> {
-        let slot = &self.nodes[id.0 as usize];
-        let (path, index_in_parent) = {
-            let core = lock(&slot.cell);
-            (core.path.clone(), core.parent.as_ref().map(|(_, i)| *i))
+        })
+    };
+    let holding = {
+        let (cell, slot) = (cell.clone(), ctx.agent.clone());
+        Arc::new(move || {
+            lock_agent(&cell).unreported_hold = Some(leaf);
+            slot.tell(AgentMsg::Holding { leaf });
+        })
+    };
+    let act = Act::new(leaf_data.clone(), ctx.body.clone(), steps, holding, rx);
+    let job = tokio::spawn(behaviour.perform(act));
+    core.task = Some(job.abort_handle());
+    let (cell, slot) = (cell.clone(), ctx.agent.clone());
+    tokio::spawn(async move {
+        let outcome = match job.await {
+            Ok(outcome) => outcome,
+            Err(e) if e.is_cancelled() => return,
+            Err(e) => Outcome::Failed(Failure::Panicked(e.to_string())),
         };
-        tracing::warn!(agent = %self.ctx.name, node = %path, error, "node actor failed; restarting it with its state");
-        self.ctx
-            .recorder
-            .record(&self.ctx.name, &path, EventKind::Restarted);
-        let actor = spawn_node(myself, slot.cell.clone(), self.ctx.clone()).await?;
-        self.by_actor.insert(actor.get_id(), id);
-        self.nodes[id.0 as usize].actor = actor.clone();
-        let slot = &self.nodes[id.0 as usize];
-        if let (Some(p), Some(index)) = (slot.parent, index_in_parent) {
-            self.tell(
-                p,
-                NodeMsg::Rewire {
-                    parent: None,
-                    child: Some((index, actor.clone())),
-                },
-            );
-        }
-        for c in &slot.children {
-            self.tell(
-                *c,
-                NodeMsg::Rewire {
-                    parent: Some(actor.clone()),
-                    child: None,
-                },
-            );
-        }
-        let _ = actor.cast(NodeMsg::Resync);
-        // What this agent told the leaf may have died with its mailbox: say it again (both
-        // messages are ignored by a leaf that already knows).
-        if self.arm == (Arm::Working { leaf: id }) {
-            if self.held {
-                let _ = actor.cast(NodeMsg::HoldStarted);
-            }
-        } else if let Some((leaf, outcome)) = &self.ended {
-            if *leaf == id {
-                let _ = actor.cast(NodeMsg::Finished(outcome.clone()));
+        lock_agent(&cell).unreported_end = Some((leaf, outcome));
+        slot.tell(AgentMsg::BehaviourEnded { leaf });
+    });
+}
+
+/// Restarts the failed actor of node `id` over its kept state, rewires its neighbours to the
+/// new actor, and has it resynchronise.
+async fn restart_node(
+    myself: &ActorRef<AgentMsg>,
+    state: &mut AgentHandle,
+    id: NodeId,
+    error: &str,
+) -> Result<(), ActorProcessingErr> {
+    let ctx = state.ctx.clone();
+    let plan = ctx.plan.node(id);
+    tracing::warn!(agent = %ctx.name, node = %plan.path, error, "node actor failed; restarting it with its state");
+    ctx.recorder
+        .record(&ctx.name, &plan.path, EventKind::Restarted);
+    let cell = lock_agent(&state.cell).nodes[id.0 as usize].cell.clone();
+    let actor = spawn_node(myself, cell, ctx.clone()).await?;
+    let mut core = lock_agent(&state.cell);
+    core.by_actor.insert(actor.get_id(), id);
+    core.nodes[id.0 as usize].actor = Some(actor.clone());
+    // The node's own references come from the agent's table, not from what it last heard: a
+    // neighbour's `Rewire` may have died in the failed mailbox.
+    {
+        let mut node = lock(&core.nodes[id.0 as usize].cell);
+        node.parent = plan
+            .parent
+            .and_then(|(p, _)| core.nodes[p.0 as usize].actor.clone());
+        if let RoleState::Goal(g) = &mut node.role {
+            for (c, child) in plan.children.iter().enumerate() {
+                g.children[c] = core.nodes[child.0 as usize].actor.clone();
             }
         }
-        // A decision round or an acquisition may have lost a message in the failed mailbox:
-        // start over. Claims and behaviours carry on (the node's resync repeats claims).
-        match self.arm {
-            Arm::Deciding { .. } => self.decide(),
-            Arm::Acquiring { acq, leaf } => {
-                self.tell(leaf, NodeMsg::Abandon { acq });
-                self.arm = Arm::Idle;
-                self.decide();
-            }
-            _ => {}
-        }
-        Ok(())
     }
+    if let Some((p, index)) = plan.parent {
+        core.tell(
+            p,
+            NodeMsg::Rewire {
+                parent: None,
+                child: Some((index, actor.clone())),
+            },
+        );
+    }
+    for c in &plan.children {
+        core.tell(
+            *c,
+            NodeMsg::Rewire {
+                parent: Some(actor.clone()),
+                child: None,
+            },
+        );
+    }
+    let _ = actor.cast(NodeMsg::Resync);
+    // What this agent told the leaf may have died with its mailbox: say it again (both
+    // messages are ignored by a leaf that already knows).
+    if core.arm == (Arm::Working { leaf: id }) {
+        if core.held {
+            let _ = actor.cast(NodeMsg::Leaf(LeafMsg::HoldStarted));
+        }
+    } else if let Some((leaf, outcome)) = &core.ended {
+        if *leaf == id {
+            let _ = actor.cast(NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
+        }
+    }
+    // A decision round or an acquisition may have lost a message in the failed mailbox:
+    // start over. Claims and behaviours carry on (the node's resync repeats claims).
+    match core.arm {
+        Arm::Deciding { .. } => core.decide(),
+        Arm::Acquiring { acq, leaf } => {
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Abandon { acq }));
+            core.arm = Arm::Idle;
+            core.decide();
+        }
+        Arm::Claiming { acq, leaf } if leaf == id => {
+            // The settlement may have been lost on the way out: ask the leaf.
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Settled { acq }));
+        }
+        _ => {}
+    }
+    Ok(())
 }

@@ -68,6 +68,9 @@ pub trait Body: Send + Sync + 'static {
     fn close_gripper(&self, object: &str) -> BoxFuture<'_, Result<(), BodyError>>;
     /// Opens the gripper, letting go of what it holds where it is.
     fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>>;
+    /// The agent died or was stopped mid-motion: the arm stops where it is and lets go of what
+    /// it holds (it rests where the world puts it). Called once; the default does nothing.
+    fn halt(&self) {}
 }
 
 /// How a behaviour ended.
@@ -75,14 +78,37 @@ pub trait Body: Send + Sync + 'static {
 pub enum Outcome {
     /// The behaviour achieved its goal.
     Done,
-    /// It did not; the leaf is free again for any agent. `grasp` says the cause was a failed
-    /// grasp (a `grasp_failed` event).
-    Failed {
-        /// Why.
-        reason: String,
-        /// Whether a grasp failed.
-        grasp: bool,
-    },
+    /// It did not; the leaf is free again for any agent.
+    Failed(Failure),
+}
+
+impl Outcome {
+    /// A failed outcome, for anything that converts into a [`Failure`] (a [`BodyError`]).
+    pub fn failed(why: impl Into<Failure>) -> Outcome {
+        Outcome::Failed(why.into())
+    }
+}
+
+/// Why a behaviour failed: a typed reason a caller can match on.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum Failure {
+    /// The body could not do what it was asked; a grasp that did not hold is
+    /// [`BodyError::GraspFailed`] (a `grasp_failed` event).
+    #[error(transparent)]
+    Body(#[from] BodyError),
+    /// The behaviour could not even start: nothing to act on, nowhere to put it.
+    #[error("{0}")]
+    Unable(String),
+    /// The behaviour's code panicked.
+    #[error("the behaviour panicked: {0}")]
+    Panicked(String),
+}
+
+impl Failure {
+    /// Whether the cause was a grasp that did not hold.
+    pub fn is_grasp(&self) -> bool {
+        matches!(self, Failure::Body(BodyError::GraspFailed { .. }))
+    }
 }
 
 /// What a running behaviour can use: its leaf, the agent's body, a way to report each step,
@@ -147,6 +173,13 @@ pub trait Behaviour: Send + Sync + 'static {
     fn perform(&self, act: Act) -> BoxFuture<'static, Outcome>;
     /// Whether this behaviour holds an object until its WHILE releases it (HOLD).
     fn holds(&self) -> bool {
+        false
+    }
+    /// Whether the world already shows `leaf` carried out (its object where the leaf puts it).
+    /// Asked only when the agent that was doing the leaf died before its teammates heard how
+    /// it ended: `true` makes them take it as done instead of doing it again. The default,
+    /// `false`, always redoes it.
+    fn achieved(&self, _leaf: &Leaf, _body: &dyn Body) -> bool {
         false
     }
 }

@@ -110,6 +110,8 @@ pub(crate) struct HoldPlan {
 /// One agent's book of holds: which holds conflict, and who is on each.
 pub(crate) struct HoldBook {
     me: AgentIx,
+    /// Every other agent that may ever be in the team.
+    others: BTreeSet<AgentIx>,
     plan: std::sync::Arc<HoldPlan>,
     state: Mutex<BookState>,
 }
@@ -117,6 +119,8 @@ pub(crate) struct HoldBook {
 #[derive(Default)]
 struct BookState {
     entries: HashMap<NodeId, HoldEntry>,
+    /// Agents not in the team now (dead, or not yet joined): no use to any action.
+    absent: BTreeSet<AgentIx>,
     /// Leaves of some hold's action known to be done.
     done: HashSet<NodeId>,
 }
@@ -161,12 +165,44 @@ pub(crate) fn plan(tree: &Tree, is_hold: impl Fn(&Path, &Node) -> bool) -> HoldP
 }
 
 impl HoldBook {
-    /// Agent `me`'s book for the holds of `plan`, nobody on any yet.
-    pub fn new(me: AgentIx, plan: std::sync::Arc<HoldPlan>) -> HoldBook {
+    /// Agent `me`'s book for the holds of `plan`, nobody on any yet; `team` is every agent
+    /// that may ever be in the team, all absent until they join.
+    pub fn new(
+        me: AgentIx,
+        plan: std::sync::Arc<HoldPlan>,
+        team: impl IntoIterator<Item = AgentIx>,
+    ) -> HoldBook {
+        let others: BTreeSet<AgentIx> = team.into_iter().filter(|a| *a != me).collect();
         HoldBook {
             me,
             plan,
-            state: Mutex::new(BookState::default()),
+            state: Mutex::new(BookState {
+                absent: others.clone(),
+                ..BookState::default()
+            }),
+            others,
+        }
+    }
+
+    /// The agents in the team now are `live` (and this one): every other is absent.
+    pub fn set_live(&self, live: &[AgentIx]) {
+        let absent = self
+            .others
+            .iter()
+            .filter(|a| !live.contains(a))
+            .copied()
+            .collect();
+        self.state().absent = absent;
+    }
+
+    /// Agent `agent` is in the team now (`true`: it joined) or no longer (`false`: it died).
+    /// Returns true when that changed.
+    pub fn set_present(&self, agent: AgentIx, present: bool) -> bool {
+        let mut st = self.state();
+        if present {
+            st.absent.remove(&agent)
+        } else {
+            agent != self.me && st.absent.insert(agent)
         }
     }
 
@@ -200,7 +236,9 @@ impl HoldBook {
         if others.iter().any(busy_with) {
             return true;
         }
-        let mut holding: BTreeSet<AgentIx> = [self.me].into();
+        // Absent agents can no more work on the action than holders can.
+        let mut holding: BTreeSet<AgentIx> = st.absent.clone();
+        holding.insert(self.me);
         for outer in self.plan.enclosing.get(&hold).into_iter().flatten() {
             if let Some(e) = st.entries.get(outer) {
                 holding.extend(e.agents.iter().copied());
@@ -302,8 +340,8 @@ mod tests {
         p.needs
             .insert(b, vec![(y, [AgentIx(0), AgentIx(1)].into())]);
         let p = std::sync::Arc::new(p);
-        let book1 = HoldBook::new(AgentIx(1), p.clone());
-        let book2 = HoldBook::new(AgentIx(2), p);
+        let book1 = HoldBook::new(AgentIx(1), p.clone(), []);
+        let book2 = HoldBook::new(AgentIx(2), p, []);
         assert!(!book1.blocked(b) && !book2.blocked(b));
         let outer = HoldEntry {
             agents: [AgentIx(0)].into(),
@@ -324,7 +362,7 @@ mod tests {
     fn a_claim_blocks_and_beats_conflicting_holds_only() {
         let (tree, p) = holds_of("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))");
         let (a, b) = (id(&tree, &[0, 0]), id(&tree, &[1, 0]));
-        let book = HoldBook::new(AgentIx(0), std::sync::Arc::new(p));
+        let book = HoldBook::new(AgentIx(0), std::sync::Arc::new(p), []);
         let stamp = |nanos| Stamp {
             nanos,
             agent: "r".into(),

@@ -82,25 +82,32 @@
 mod agent;
 mod behaviour;
 pub mod codec;
+mod context;
+mod gateway;
 mod holds;
 mod ideal;
 mod node;
 mod protocol;
 mod record;
 mod rules;
+mod supervise;
+mod supervisor;
 mod team;
 mod transport;
 
 pub use behaviour::{
-    Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Outcome,
+    Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Capability, Failure, Outcome,
 };
+pub use gateway::LinkStats;
 pub use ideal::IdealBody;
 pub use node::MAX_ATTEMPTS;
 pub use protocol::{
-    AgentIx, AgentMsg, ClaimVerdict, NodeMsg, Offer, PeerEnvelope, PeerMsg, PeerSnapshot,
-    ProposalVerdict, Stamp,
+    AgentIx, AgentMsg, ClaimVerdict, GoalMsg, LeafMsg, NodeMsg, Offer, PeerEnvelope, PeerMsg,
+    PeerSnapshot, ProposalVerdict, Stamp,
 };
 pub use record::{Listener, Recorder};
 pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
+pub use supervise::RestartLimit;
+pub use supervisor::Stall;
 pub use team::{block_on_realtime, block_on_virtual, Fault, Member, RunError, RunReport, Team};
-pub use transport::{Delays, LocalNetwork, PeerTransport};
+pub use transport::{Delays, Frame, Inbox, LinkFaults, LocalNetwork, PeerTransport};

@@ -144,61 +144,17 @@ impl Offer {
     }
 }
 
-/// The mailbox of a node actor: activation from its parent, status from its children, the
-/// agent's decision and execution traffic, and messages from its peers.
+/// The mailbox of a node actor: messages every node understands, and those for goal nodes
+/// ([`GoalMsg`]) or leaves ([`LeafMsg`]) alone. A message sent to the wrong role is ignored.
 #[derive(Debug)]
 pub enum NodeMsg {
     /// From the parent: whether this node is activated.
     Activation(bool),
-    /// From child `child`: its status.
-    Status {
-        /// Which child.
-        child: usize,
-        /// Its status.
-        status: ChildStatus,
-    },
     /// From the parent (or the agent, at the root): offer your best leaf for round `round`.
     Bid {
         /// The decision round.
         round: u64,
     },
-    /// From a child: its best leaf for round `round`.
-    Offer {
-        /// The decision round.
-        round: u64,
-        /// The offer, if the child has one.
-        offer: Option<Offer>,
-    },
-    /// From the agent, to a leaf: you were chosen; acquire your ancestors (commit ORs).
-    Start {
-        /// The acquisition.
-        acq: u64,
-    },
-    /// From child `child`: a leaf below it wants to start; commit if you are an OR, and pass
-    /// it up.
-    Acquire {
-        /// The acquisition.
-        acq: u64,
-        /// Which child the leaf is under.
-        child: usize,
-    },
-    /// From the agent, to a leaf: your ancestors are acquired; claim yourself from your peers.
-    Claim {
-        /// The acquisition.
-        acq: u64,
-    },
-    /// From the agent, to a leaf: the acquisition `acq` is abandoned (an ancestor refused, or
-    /// the agent restarted a node on the way); the leaf is free again.
-    Abandon {
-        /// The acquisition.
-        acq: u64,
-    },
-    /// From the agent, to a leaf: the behaviour ended.
-    Finished(Outcome),
-    /// From the agent, to a HOLD leaf: the behaviour is now holding its object.
-    HoldStarted,
-    /// From the parent, to a HOLD leaf: the hold may end.
-    ReleaseHold,
     /// From a peer, through the agent.
     Peer {
         /// The peer's agent.
@@ -206,6 +162,12 @@ pub enum NodeMsg {
         /// The message.
         msg: PeerMsg,
     },
+    /// From the agent: this peer agent died (or left the team); forget its claims, holds and
+    /// votes.
+    PeerGone(AgentIx),
+    /// From the agent: this peer agent joined the team; ask it too in every agreement still
+    /// open.
+    PeerJoined(AgentIx),
     /// From the agent after a restart: your parent (`None` keeps it) or one child was replaced.
     Rewire {
         /// The new parent reference.
@@ -215,15 +177,79 @@ pub enum NodeMsg {
     },
     /// From the agent, to a restarted node: ask everyone around for what you may have missed.
     Resync,
+    /// From a restarted parent: send me your status again.
+    ResendStatus,
+    /// For goal nodes.
+    Goal(GoalMsg),
+    /// For leaves.
+    Leaf(LeafMsg),
+    /// Fault injection (tests and chaos runs): fail now, as a crashing actor would.
+    Fault,
+}
+
+/// What only goal nodes are told.
+#[derive(Debug)]
+pub enum GoalMsg {
+    /// From child `child`: its status.
+    Status {
+        /// Which child.
+        child: usize,
+        /// Its status.
+        status: ChildStatus,
+    },
+    /// From a child: its best leaf for round `round`.
+    Offer {
+        /// The decision round.
+        round: u64,
+        /// The offer, if the child has one.
+        offer: Option<Offer>,
+    },
+    /// From child `child`: a leaf below it wants to start; commit if you are an OR, and pass
+    /// it up.
+    Acquire {
+        /// The acquisition.
+        acq: u64,
+        /// Which child the leaf is under.
+        child: usize,
+    },
     /// From a restarted child: send me my activation again.
     ResendActivation {
         /// Which child asks.
         child: usize,
     },
-    /// From a restarted parent: send me your status again.
-    ResendStatus,
-    /// Fault injection (tests and chaos runs): fail now, as a crashing actor would.
-    Fault,
+}
+
+/// What only leaves are told, all by their agent.
+#[derive(Debug)]
+pub enum LeafMsg {
+    /// You were chosen; acquire your ancestors (commit ORs).
+    Start {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// Your ancestors are acquired; claim yourself from your peers.
+    Claim {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// The acquisition `acq` is abandoned (an ancestor refused, or the agent restarted a node
+    /// on the way); the leaf is free again.
+    Abandon {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// The agent restarted while your claim for `acq` was open: tell it again how the claim
+    /// was settled, if it was.
+    Settled {
+        /// The acquisition.
+        acq: u64,
+    },
+    /// The behaviour ended.
+    Finished(Outcome),
+    /// The behaviour (HOLD) is now holding its object.
+    HoldStarted,
+    /// From the parent: the hold may end.
+    ReleaseHold,
 }
 
 /// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
@@ -255,12 +281,11 @@ pub enum AgentMsg {
         /// Whether this agent won the leaf.
         won: bool,
     },
-    /// The behaviour of leaf `leaf` ended.
+    /// The behaviour of leaf `leaf` ended (how is in the agent's kept state, written by the
+    /// behaviour before it said so).
     BehaviourEnded {
         /// The leaf.
         leaf: NodeId,
-        /// How it ended.
-        outcome: Outcome,
     },
     /// The behaviour of leaf `leaf` finished one step.
     Step {
@@ -283,9 +308,15 @@ pub enum AgentMsg {
     RootDone,
     /// A message from a peer agent, for one of this agent's nodes.
     Peer(PeerEnvelope),
+    /// From the gateway: this peer died or left the team.
+    PeerGone(AgentIx),
+    /// From the gateway: this peer joined the team.
+    PeerJoined(AgentIx),
     /// Fault injection: make the node at `node` fail.
     InjectFault {
         /// The node.
         node: NodeId,
     },
+    /// Fault injection: make the agent's own actor fail.
+    Fail,
 }

@@ -22,6 +22,9 @@ pub struct ChildStatus {
     /// For a leaf: how many of this agent's attempts at it failed (its potential is divided by
     /// one more than this).
     pub failures: u32,
+    /// Some agent of the team claims, works on or holds a leaf of the child (as far as this
+    /// agent knows). Under an OR this means the team committed to that child.
+    pub claimed: bool,
 }
 
 /// A goal node's view of its children when its rule decides.

@@ -1,22 +1,28 @@
 //! A team run: spawn every agent (and through it every node actor), let them work, and collect
 //! what happened. Nothing here schedules: once spawned, the agents decide alone.
 
-use super::agent::{AgentActor, AgentArgs};
+use super::agent::{lock_agent, AgentCell, AgentCore};
 use super::behaviour::{BehaviourBook, Body};
+use super::context::{AgentContext, AgentSlot, PanicDice};
+use super::gateway::{Gateway, LinkStats};
 use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook, Needs};
-use super::node::AgentContext;
-use super::protocol::{AgentIx, AgentMsg};
+use super::node::plan::TreePlan;
+use super::protocol::AgentIx;
 use super::record::{Listener, Recorder};
 use super::rules::RuleBook;
-use super::transport::{Delays, LocalNetwork, PeerTransport};
+use super::supervise::RestartLimit;
+use super::supervisor::{Schedule, Stall, TeamActor, TeamArgs, TeamEnd, TeamMember};
+use super::transport::{Delays, LinkFaults, LocalNetwork, PeerTransport};
 use crate::task::{GoalKind, Node, NodeId, Path, Tree};
 use crate::trace::Trace;
-use ractor::{Actor, ActorRef};
+use ractor::Actor;
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 use std::time::Duration;
 use thiserror::Error;
 use tokio::sync::mpsc;
+
+pub(crate) use super::supervisor::TeamMsg;
 
 /// One member of a team: its name and its body.
 #[derive(Clone)]
@@ -76,6 +82,9 @@ pub enum RunError {
     /// An actor could not be spawned.
     #[error("could not start the team: {0}")]
     Spawn(String),
+    /// A fault schedule names an agent the team does not have.
+    #[error("no agent of the team is named `{0}`")]
+    UnknownAgent(String),
 }
 
 /// What a run gives back.
@@ -93,6 +102,13 @@ pub struct RunReport {
     pub evaluations: u64,
     /// Actors in the run: one per node per agent, plus the agents.
     pub actors: usize,
+    /// Why the run ended unfinished before its time limit, when it did: the first leaf no
+    /// living agent can do any more, and why.
+    pub stall: Option<Stall>,
+    /// The agents that died during the run, in the order they died.
+    pub dead: Vec<String>,
+    /// What the agents' gateways counted, over all agents.
+    pub links: LinkStats,
 }
 
 /// A team ready to carry out tasks.
@@ -102,7 +118,13 @@ pub struct Team {
     rules: RuleBook,
     behaviours: BehaviourBook,
     delays: Option<Delays>,
+    link_faults: LinkFaults,
+    node_panics: Option<(f64, u64)>,
     faults: Vec<Fault>,
+    kills: Vec<(String, Duration)>,
+    lates: Vec<(String, Duration)>,
+    limits: (RestartLimit, RestartLimit),
+    rto: Option<Duration>,
     limit: Duration,
     listener: Option<Listener>,
 }
@@ -116,7 +138,13 @@ impl Team {
             rules,
             behaviours,
             delays: None,
+            link_faults: LinkFaults::default(),
+            node_panics: None,
             faults: Vec::new(),
+            kills: Vec::new(),
+            lates: Vec::new(),
+            limits: (RestartLimit::NODES, RestartLimit::AGENT),
+            rto: None,
             limit: Duration::from_secs(24 * 3600),
             listener: None,
         }
@@ -137,9 +165,49 @@ impl Team {
         self
     }
 
+    /// Loses and repeats peer messages on purpose (each with its probability, seeded); the
+    /// agents' gateways resend and de-duplicate.
+    pub fn link_faults(mut self, faults: LinkFaults) -> Team {
+        self.link_faults = faults;
+        self
+    }
+
+    /// Makes each message a node actor handles fail it with probability `p` (seeded).
+    pub fn node_panics(mut self, p: f64, seed: u64) -> Team {
+        self.node_panics = (p > 0.0).then_some((p, seed));
+        self
+    }
+
     /// Makes a node actor fail during the run.
     pub fn fault(mut self, fault: Fault) -> Team {
         self.faults.push(fault);
+        self
+    }
+
+    /// Kills the agent named `name` at `at` (virtual time from the start): it dies and never
+    /// comes back; its teammates redo its unfinished work.
+    pub fn kill(mut self, name: impl Into<String>, at: Duration) -> Team {
+        self.kills.push((name.into(), at));
+        self
+    }
+
+    /// The agent named `name` joins the team only at `at`.
+    pub fn late(mut self, name: impl Into<String>, at: Duration) -> Team {
+        self.lates.push((name.into(), at));
+        self
+    }
+
+    /// How often an agent restarts its node actors, and the team an agent, before giving up
+    /// (default [`RestartLimit::NODES`] and [`RestartLimit::AGENT`]).
+    pub fn restart_limits(mut self, nodes: RestartLimit, agent: RestartLimit) -> Team {
+        self.limits = (nodes, agent);
+        self
+    }
+
+    /// How long a gateway waits for an acknowledgement before sending a message again
+    /// (default: 250 ms, or twice the longest delay plus 100 ms).
+    pub fn retransmission_time(mut self, rto: Duration) -> Team {
+        self.rto = Some(rto);
         self
     }
 
@@ -351,111 +419,135 @@ impl Team {
         Ok(())
     }
 
+    fn index_of(&self, name: &str) -> Result<AgentIx, RunError> {
+        self.members
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| AgentIx(i as u16))
+            .ok_or_else(|| RunError::UnknownAgent(name.to_string()))
+    }
+
     /// Carries out `tree` with the whole team and returns what happened. Runs on whatever
     /// clock the tokio runtime has: paused (virtual time) in tests and by default in the CLI.
+    ///
+    /// The run ends when every living agent has seen the task done; or, unfinished, when no
+    /// living agent can make progress any more (see [`RunReport::stall`]), or at the time
+    /// limit.
     pub async fn run(&self, tree: &Tree) -> Result<RunReport, RunError> {
         self.check(tree)?;
         let n = self.members.len();
-        let tree = Arc::new(tree.clone());
-        let (recorder, mut events) = Recorder::new(self.listener.clone());
-        let network = LocalNetwork::new(n, self.delays);
-        let transport: Arc<dyn PeerTransport> = network.clone();
-        let (done_tx, mut done_rx) = mpsc::unbounded_channel();
-        let kept = kept_holds(&tree, &self.rules, &self.behaviours);
-        let mut plan = holds::plan(&tree, |path, _| kept.contains(path));
-        plan.needs = self.hold_needs(&tree);
-        let plan = Arc::new(plan);
-        let mut agents: Vec<ActorRef<AgentMsg>> = Vec::with_capacity(n);
-        let mut handles = Vec::with_capacity(n);
-        for (i, member) in self.members.iter().enumerate() {
-            let ctx = Arc::new(AgentContext {
-                ix: AgentIx(i as u16),
-                name: member.name.clone(),
-                peers: (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| AgentIx(j as u16))
-                    .collect(),
-                transport: transport.clone(),
-                recorder: recorder.clone(),
-                body: member.body.clone(),
-                holds: HoldBook::new(AgentIx(i as u16), plan.clone()),
-            });
-            let spawned = Actor::spawn(
-                None,
-                AgentActor,
-                AgentArgs {
-                    ctx,
-                    tree: tree.clone(),
-                    rules: self.rules.clone(),
-                    behaviours: self.behaviours.clone(),
-                    done: done_tx.clone(),
-                },
-            )
-            .await;
-            match spawned {
-                Ok((agent, handle)) => {
-                    agents.push(agent);
-                    handles.push(handle);
-                }
-                Err(e) => {
-                    for a in &agents {
-                        a.stop(None);
-                    }
-                    return Err(RunError::Spawn(e.to_string()));
-                }
-            }
+        let mut schedule = Schedule::default();
+        for (name, at) in &self.kills {
+            schedule.kills.push((self.index_of(name)?, *at));
         }
-        network.connect(agents.clone());
-        let ids: Vec<(Path, NodeId)> = tree
+        for (name, at) in &self.lates {
+            schedule.lates.push((self.index_of(name)?, *at));
+        }
+        let ids: HashMap<Path, NodeId> = tree
             .nodes()
             .into_iter()
             .enumerate()
             .map(|(i, (p, _))| (p, NodeId(i as u32)))
             .collect();
-        for fault in &self.faults {
-            let Some(agent) = agents.get(fault.agent).cloned() else {
-                continue;
-            };
-            let Some(node) = ids
-                .iter()
-                .find(|(p, _)| *p == fault.path)
-                .map(|(_, id)| *id)
-            else {
-                continue;
-            };
-            let at = fault.at;
-            tokio::spawn(async move {
-                tokio::time::sleep(at).await;
-                let _ = agent.cast(AgentMsg::InjectFault { node });
-            });
-        }
-        let wait_all = async {
-            let mut seen = 0;
-            while seen < n {
-                if done_rx.recv().await.is_none() {
-                    break;
-                }
-                seen += 1;
+        for f in &self.faults {
+            if let (Some(id), true) = (ids.get(&f.path), f.agent < n) {
+                schedule.faults.push((AgentIx(f.agent as u16), *id, f.at));
             }
-            seen == n
-        };
-        let completed = tokio::time::timeout(self.limit, wait_all)
+        }
+        let plan = Arc::new(
+            TreePlan::build(tree, &self.rules, &self.behaviours).map_err(|why| {
+                RunError::UnknownGoal {
+                    path: Path::root(),
+                    kind: why,
+                }
+            })?,
+        );
+        let (recorder, mut events) = Recorder::new(self.listener.clone());
+        let network = LocalNetwork::new(n, self.delays, self.link_faults);
+        let transport: Arc<dyn PeerTransport> = network.clone();
+        let kept = kept_holds(tree, &self.rules, &self.behaviours);
+        let mut holds_plan = holds::plan(tree, |path, _| kept.contains(path));
+        holds_plan.needs = self.hold_needs(tree);
+        let holds_plan = Arc::new(holds_plan);
+        let max_delay = self.delays.map_or(Duration::ZERO, |d| d.max);
+        let rto = self.rto.unwrap_or_else(|| {
+            (max_delay * 2 + Duration::from_millis(100)).max(Duration::from_millis(250))
+        });
+        let everyone: Vec<AgentIx> = (0..n).map(|i| AgentIx(i as u16)).collect();
+        let mut members = Vec::with_capacity(n);
+        for (i, member) in self.members.iter().enumerate() {
+            let ix = AgentIx(i as u16);
+            let slot = Arc::new(AgentSlot::default());
+            let ctx = Arc::new(AgentContext {
+                ix,
+                name: member.name.clone(),
+                gateway: Gateway::start(ix, transport.clone(), slot.clone(), rto),
+                recorder: recorder.clone(),
+                body: member.body.clone(),
+                holds: HoldBook::new(ix, holds_plan.clone(), everyone.iter().copied()),
+                plan: plan.clone(),
+                agent: slot,
+                panics: self
+                    .node_panics
+                    .map(|(p, seed)| PanicDice::new(p, seed ^ (0x51_7cc1_b727 * (i as u64 + 1)))),
+            });
+            let cell: AgentCell = AgentCore::new(&ctx);
+            members.push(TeamMember { ctx, cell });
+        }
+        let cells: Vec<(Arc<AgentContext>, AgentCell)> = members
+            .iter()
+            .map(|m| (m.ctx.clone(), m.cell.clone()))
+            .collect();
+        let (end_tx, mut end_rx) = mpsc::unbounded_channel();
+        let spawned = Actor::spawn(
+            None,
+            TeamActor,
+            TeamArgs {
+                members,
+                network: network.clone(),
+                schedule,
+                limits: self.limits,
+                quiet_window: Duration::from_secs(60) + max_delay * 4 + rto * 64,
+                end: end_tx,
+            },
+        )
+        .await;
+        let (team, handle) = spawned.map_err(|e| RunError::Spawn(e.to_string()))?;
+        let end = tokio::time::timeout(self.limit, end_rx.recv())
             .await
-            .unwrap_or(false);
+            .ok()
+            .flatten();
         let makespan = recorder.now();
         let messages = recorder.messages();
         let evaluations = recorder.evaluations();
-        for agent in &agents {
-            agent.stop(None);
+        team.stop(None);
+        let _ = handle.await;
+        let mut links = LinkStats::default();
+        for (ctx, cell) in &cells {
+            ctx.gateway.stop();
+            ctx.agent.clear();
+            lock_agent(cell).stop_actors(true);
+            let s = ctx.gateway.stats();
+            links.sent += s.sent;
+            links.resent += s.resent;
+            links.duplicates += s.duplicates;
         }
-        for handle in handles {
-            let _ = handle.await;
-        }
+        drop(cells);
         drop(recorder);
+        // Let the actors that were told to stop finish their last messages.
+        tokio::task::yield_now().await;
         let mut trace = Trace::default();
         while let Ok(e) = events.try_recv() {
             trace.events.push(e);
         }
+        let (completed, stall, dead) = match end {
+            Some(TeamEnd {
+                completed,
+                stall,
+                dead,
+            }) => (completed, stall, dead),
+            None => (false, None, Vec::new()),
+        };
         Ok(RunReport {
             completed,
             makespan,
@@ -463,6 +555,9 @@ impl Team {
             evaluations,
             actors: n * (tree.root.size() + 1),
             trace,
+            stall,
+            dead,
+            links,
         })
     }
 }

@@ -7,7 +7,8 @@
 //! - WHILE is complete when both children are.
 //!
 //! At the end of the trace, moreover:
-//! - every agent's last state of every carried-out leaf is `done` (everyone learned it);
+//! - every living agent's last state of every carried-out leaf is `done` (everyone learned
+//!   it); a dead agent is asked nothing;
 //! - no agent is still at work on a leaf.
 
 use super::run::Run;
@@ -47,6 +48,7 @@ pub(super) fn check(run: &Run<'_>, complete: &[bool], out: &mut Vec<Violation>) 
             continue;
         }
         let agents: Vec<_> = (0..run.agents.len())
+            .filter(|a| !run.dead.contains(a))
             .map(|a| (a, run.last_state(a, id)))
             .filter(|(_, s)| *s != Some(NodeState::Done))
             .map(|(a, s)| (run.agents[a].clone(), s))

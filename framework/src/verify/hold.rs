@@ -6,7 +6,12 @@
 //! - The hold that counts is the last hold attempt to start before the first attempt at any
 //!   action leaf. None: [`Violation::HoldMissing`].
 //! - It must end after the last action attempt ends (an attempt still going at the end of the
-//!   trace ends "at the end"). Else: [`Violation::HoldReleased`].
+//!   trace ends "at the end"). Else: [`Violation::HoldReleased`]. A holder may die holding
+//!   (a `dead` line): then every action attempt must start while some hold attempt is open,
+//!   and end before that hold ends unless that hold, too, ended by its agent's death. An
+//!   attempt that starts at the very instant of the holder's death counts as under way when it
+//!   died: its agent decided before it could hear (news takes no virtual time to arrive, but
+//!   comes after).
 //! - The holder (that hold's agent) makes no attempt at any action leaf, at any time; nor does
 //!   any agent during one of its own hold attempts. Else: [`Violation::HolderActs`].
 //! - The holder's other attempts never overlap its hold: checked by the one-at-a-time sweep of
@@ -14,7 +19,7 @@
 //! - A HOLD leaf that is not a child of a WHILE is an ordinary leaf.
 
 use super::run::Run;
-use super::verdict::Violation;
+use super::verdict::{Outcome, Violation};
 use crate::task::{GoalKind, Leaf};
 use std::collections::{HashMap, HashSet};
 
@@ -120,7 +125,18 @@ impl Whiles {
                         hold: holds.first().map(|&h| run.attempt(h)),
                     }),
                     Some(h) => {
-                        if run.attempts[h].end_key() < run.attempts[last].end_key() {
+                        if holds
+                            .iter()
+                            .any(|&x| run.attempts[x].outcome == Outcome::Died)
+                        {
+                            if let Some((hold, action)) = uncovered(run, holds, &action_attempts) {
+                                out.push(Violation::HoldReleased {
+                                    goal: goal(),
+                                    hold: run.attempt(hold),
+                                    last_action: run.attempt(action),
+                                });
+                            }
+                        } else if run.attempts[h].end_key() < run.attempts[last].end_key() {
                             out.push(Violation::HoldReleased {
                                 goal: goal(),
                                 hold: run.attempt(h),
@@ -148,4 +164,35 @@ impl Whiles {
             }
         }
     }
+}
+
+/// With holders that died: the first action attempt that no hold attempt covers (open at its
+/// start, and lasting to its end unless the hold ended by its agent's death), with the hold
+/// that started last before it.
+fn uncovered(run: &Run<'_>, holds: &[usize], actions: &[usize]) -> Option<(usize, usize)> {
+    for &a in actions {
+        let ar = &run.attempts[a];
+        let before: Vec<usize> = holds
+            .iter()
+            .copied()
+            .filter(|&h| run.attempts[h].start < ar.start)
+            .collect();
+        let covered = before.iter().any(|&h| {
+            let hr = &run.attempts[h];
+            hr.end_key() >= ar.end_key()
+                || (hr.outcome == Outcome::Died
+                    && (hr.end_key() > ar.start
+                        || hr.end.is_some_and(|e| {
+                            run.trace.events[e].t >= run.trace.events[ar.start].t
+                        })))
+        });
+        if !covered {
+            let last = before
+                .iter()
+                .copied()
+                .max_by_key(|&h| run.attempts[h].start);
+            return Some((last.unwrap_or(a), a));
+        }
+    }
+    None
 }

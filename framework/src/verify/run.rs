@@ -13,13 +13,18 @@
 //!   else [`Violation::StrayFailure`].
 //! - An attempt still open at the end of the trace is [`Outcome::Unfinished`] and lasts to the
 //!   end.
+//! - A `dead` line ends every attempt its agent has open as [`Outcome::Died`]; the agent is
+//!   dead from then on (rule (f) asks nothing more of it). A peer's `done` for a leaf with no
+//!   execution to back it is backed by a died attempt ending no later: the dead agent carried
+//!   the leaf out and died before telling (its teammates saw it done in the world), and that
+//!   attempt counts as the leaf's execution.
 //!
 //! Goal nodes' states are only checked for their path and label, and kept for the report.
 
 use super::verdict::{Attempt, Moment, Outcome, Violation};
 use crate::task::{GoalKind, Node, Path, Tree};
 use crate::trace::{EventKind, NodeState, Trace};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// One node of the tree, by pre-order id.
 pub(crate) struct NodeInfo<'a> {
@@ -87,6 +92,8 @@ pub(crate) struct Run<'a> {
     last_state: HashMap<(usize, usize), NodeState>,
     /// Malformed-trace findings.
     pub problems: Vec<Violation>,
+    /// The agents that died (a `dead` line).
+    pub dead: HashSet<usize>,
 }
 
 impl<'a> Run<'a> {
@@ -115,6 +122,7 @@ impl<'a> Run<'a> {
         let mut unknown: HashMap<&[usize], usize> = HashMap::new();
         let mut mislabelled: HashMap<(usize, &str), usize> = HashMap::new();
         let mut latest = f64::NEG_INFINITY;
+        let mut dead: HashSet<usize> = HashSet::new();
 
         for (index, e) in trace.events.iter().enumerate() {
             let at = Moment { t: e.t, index };
@@ -209,7 +217,29 @@ impl<'a> Run<'a> {
                         }),
                     }
                 }
-                EventKind::Step { .. } | EventKind::Claim { .. } | EventKind::Restarted => {}
+                EventKind::Dead { .. } => {
+                    dead.insert(agent);
+                    for ((a, leaf), slot) in slots.iter_mut() {
+                        if *a != agent {
+                            continue;
+                        }
+                        if let Some((start, failures)) = slot.open.take() {
+                            attempts.push(Rec {
+                                leaf: *leaf,
+                                agent,
+                                start,
+                                end: Some(index),
+                                outcome: Outcome::Died,
+                                failures,
+                            });
+                        }
+                    }
+                }
+                EventKind::Step { .. }
+                | EventKind::Claim { .. }
+                | EventKind::Restarted
+                | EventKind::AgentRestarted
+                | EventKind::Joined => {}
             }
         }
 
@@ -263,6 +293,7 @@ impl<'a> Run<'a> {
             by_leaf,
             last_state,
             problems,
+            dead,
         };
         run.check_peer_dones(&peer_dones);
         run
@@ -274,17 +305,27 @@ impl<'a> Run<'a> {
         let mut found = Vec::new();
         for &(leaf, agent, index) in peer_dones {
             let t = self.trace.events[index].t;
+            let ends_by = |r: &Rec| r.end.is_some_and(|e| self.trace.events[e].t <= t);
             let backed = self.by_leaf[leaf].iter().any(|&a| {
                 let r = &self.attempts[a];
-                r.outcome == Outcome::Done && r.end.is_some_and(|e| self.trace.events[e].t <= t)
+                r.outcome == Outcome::Done && ends_by(r)
             });
-            if !backed {
-                found.push(Violation::UnfoundedDone {
+            if backed {
+                continue;
+            }
+            // A dead agent's attempt that its teammates found carried out in the world.
+            let died = self.by_leaf[leaf].iter().copied().find(|&a| {
+                let r = &self.attempts[a];
+                r.outcome == Outcome::Died && ends_by(r)
+            });
+            match died {
+                Some(a) => self.attempts[a].outcome = Outcome::Done,
+                None => found.push(Violation::UnfoundedDone {
                     at: self.moment(index),
                     agent: self.agents[agent].clone(),
                     leaf: self.nodes[leaf].path.clone(),
                     label: self.nodes[leaf].label.clone(),
-                });
+                }),
             }
         }
         self.problems.extend(found);

@@ -32,6 +32,8 @@ pub enum Outcome {
     Stopped,
     /// Still `working` when the trace ends.
     Unfinished,
+    /// Ended by its agent's death (a `dead` line) before it said how it ended.
+    Died,
 }
 
 impl Outcome {
@@ -41,6 +43,7 @@ impl Outcome {
             Outcome::Failed => "failed",
             Outcome::Stopped => "stopped",
             Outcome::Unfinished => "unfinished",
+            Outcome::Died => "died",
         }
     }
 }

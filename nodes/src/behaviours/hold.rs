@@ -7,7 +7,7 @@
 //! go of the object first, so that another try finds it free.
 
 use super::pick_and_place::{failed, fitness, pick, put, Weights};
-use grove_framework::runtime::{Act, Behaviour, Body, BoxFuture, Outcome};
+use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Outcome};
 use grove_framework::task::Leaf;
 
 /// The hold behaviour.
@@ -37,10 +37,7 @@ impl Behaviour for Hold {
         Box::pin(async move {
             let object = act.leaf.object.clone();
             let Some(start) = act.body.locate(&object) else {
-                return Outcome::Failed {
-                    reason: format!("unknown object `{object}`"),
-                    grasp: false,
-                };
+                return Outcome::failed(BodyError::UnknownObject(object));
             };
             if let Err(e) = pick(&act, &object).await {
                 let _ = act.body.open_gripper().await;

@@ -9,7 +9,7 @@
 //! grasp_score`, both in `[0, 1]`; 0 when the object is out of reach, or (when grasp counts,
 //! `w_g > 0`) when no grasp is possible.
 
-use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Outcome};
+use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Failure, Outcome};
 use grove_framework::task::Leaf;
 use nalgebra::{Point3, Vector3};
 
@@ -65,12 +65,12 @@ pub(crate) fn above(p: Point3<f32>) -> Point3<f32> {
 }
 
 pub(crate) fn failed(e: BodyError) -> Outcome {
-    let grasp = matches!(e, BodyError::GraspFailed { .. });
-    Outcome::Failed {
-        reason: e.to_string(),
-        grasp,
-    }
+    Outcome::failed(e)
 }
+
+/// How close to its destination an object must rest for a pick-and-place to count as done in
+/// the world (metres).
+const PLACED_WITHIN: f32 = 0.02;
 
 /// Picks `object` up: above it, down, close, back up (four steps).
 pub(crate) async fn pick(act: &Act, object: &str) -> Result<(), BodyError> {
@@ -110,14 +110,18 @@ impl Behaviour for PickAndPlace {
         fitness(self.weights, &leaf.object, body)
     }
 
+    fn achieved(&self, leaf: &Leaf, body: &dyn Body) -> bool {
+        match (body.locate(&leaf.object), body.destination(leaf)) {
+            (Some(at), Some(to)) => (at - to).norm() <= PLACED_WITHIN,
+            _ => false,
+        }
+    }
+
     fn perform(&self, act: Act) -> BoxFuture<'static, Outcome> {
         Box::pin(async move {
             let object = act.leaf.object.clone();
             let Some(to) = act.body.destination(&act.leaf) else {
-                return Outcome::Failed {
-                    reason: format!("nowhere to put {object}"),
-                    grasp: false,
-                };
+                return Outcome::Failed(Failure::Unable(format!("nowhere to put {object}")));
             };
             if let Err(e) = pick(&act, &object).await {
                 // Let go of anything half-grasped before giving the leaf up.

@@ -1,0 +1,445 @@
+//! Leaves: how one agent's copy of a behaviour leaf is acquired, claimed from the peers,
+//! carried out and finished.
+//!
+//! A leaf's claim lives one life at a time ([`Claim`]):
+//!
+//! ```text
+//!  Free --Start--> Acquiring --Claim--> Claiming --won--> Working --HoldStarted--> Holding
+//!   ^                 | Abandon            | lost          | Finished               | Finished
+//!   +-----------------+--------------------+---------------+------------------------+
+//! ```
+//!
+//! The claim is a [`Ballot`] with the peers: a peer answers `Busy` if it is working on the leaf
+//! or holds an earlier claim, `Done` if the leaf is done, and otherwise `Ack`, recording the
+//! claim (it will not claim the leaf itself while that claim stands). The claim wins when every
+//! living peer acknowledged it; a lost claim is released to every peer.
+
+use super::ballot::{accepts, Ballot, Reply, Verdict};
+use super::plan::PlanKind;
+use super::{Node, RoleState, MAX_ATTEMPTS};
+use crate::runtime::behaviour::Outcome;
+use crate::runtime::holds::HoldEntry;
+use crate::runtime::protocol::{
+    AgentIx, AgentMsg, ClaimVerdict, GoalMsg, LeafMsg, NodeMsg, Offer, PeerMsg, Stamp,
+};
+use crate::runtime::rules::ChildStatus;
+use crate::trace::EventKind;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Where this agent's claim on a leaf stands.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Claim {
+    /// Nobody here is on it.
+    Free,
+    /// The agent chose it; its ancestors (ORs) are being acquired.
+    Acquiring { acq: u64 },
+    /// Claimed from the peers; their answers awaited.
+    Claiming { acq: u64, ballot: Ballot<()> },
+    /// Won: the behaviour is being carried out.
+    Working { stamp: Stamp },
+    /// Won, and the behaviour (HOLD) holds its object for the team.
+    Holding { stamp: Stamp },
+}
+
+impl Claim {
+    /// This agent's own claim's stamp, pending or being carried out.
+    pub fn own_stamp(&self) -> Option<&Stamp> {
+        match self {
+            Claim::Claiming { ballot, .. } => Some(ballot.stamp()),
+            Claim::Working { stamp } | Claim::Holding { stamp } => Some(stamp),
+            Claim::Free | Claim::Acquiring { .. } => None,
+        }
+    }
+
+    /// Whether this agent is physically on it.
+    pub fn at_work(&self) -> bool {
+        matches!(self, Claim::Working { .. } | Claim::Holding { .. })
+    }
+}
+
+/// A leaf's run state.
+pub(crate) struct LeafState {
+    pub claim: Claim,
+    pub done: bool,
+    /// This agent's failed attempts.
+    pub failures: u32,
+    /// Peers' claims this agent acknowledged (pending or being carried out).
+    pub peer_claims: BTreeMap<AgentIx, Stamp>,
+    /// Peers holding this leaf's object for the team.
+    pub peer_holding: BTreeSet<AgentIx>,
+    /// The hold may end as soon as it holds.
+    pub release_requested: bool,
+}
+
+impl LeafState {
+    pub fn new(release_at_once: bool) -> LeafState {
+        LeafState {
+            claim: Claim::Free,
+            done: false,
+            failures: 0,
+            peer_claims: BTreeMap::new(),
+            peer_holding: BTreeSet::new(),
+            release_requested: release_at_once,
+        }
+    }
+
+    /// Free for this agent to take: activated, not done, nobody on it, not given up on.
+    pub fn free(&self, active: bool) -> bool {
+        active
+            && !self.done
+            && self.claim == Claim::Free
+            && self.peer_claims.is_empty()
+            && self.failures < MAX_ATTEMPTS
+    }
+
+    pub fn status(&self, active: bool) -> ChildStatus {
+        ChildStatus {
+            done: self.done,
+            holding: !self.done
+                && (matches!(self.claim, Claim::Holding { .. }) || !self.peer_holding.is_empty()),
+            available: self.free(active),
+            failures: self.failures,
+            claimed: !self.done
+                && (self.claim.own_stamp().is_some()
+                    || !self.peer_claims.is_empty()
+                    || !self.peer_holding.is_empty()),
+        }
+    }
+}
+
+impl Node<'_> {
+    fn leaf(&mut self) -> Option<&mut LeafState> {
+        match &mut self.core.role {
+            RoleState::Leaf(l) => Some(l),
+            RoleState::Goal(_) => None,
+        }
+    }
+
+    /// Whether this agent may take this leaf now: it is free, and if it is a hold, no
+    /// conflicting hold is under way.
+    fn takeable(&self) -> bool {
+        match &self.core.role {
+            RoleState::Leaf(l) => {
+                l.free(self.core.active) && !self.out.ctx.holds.blocked(self.out.plan.id)
+            }
+            RoleState::Goal(_) => false,
+        }
+    }
+
+    pub(super) fn leaf_msg(&mut self, msg: LeafMsg) {
+        match msg {
+            LeafMsg::Start { acq } => self.start(acq),
+            LeafMsg::Claim { acq } => self.claim(acq),
+            LeafMsg::Abandon { acq } => {
+                if let Some(l) = self.leaf() {
+                    if l.claim == (Claim::Acquiring { acq }) {
+                        l.claim = Claim::Free;
+                    }
+                }
+            }
+            LeafMsg::Settled { acq } => self.report_settled(acq),
+            LeafMsg::Finished(outcome) => self.finished(outcome),
+            LeafMsg::HoldStarted => self.hold_started(),
+            LeafMsg::ReleaseHold => {
+                let out = self.out;
+                if let Some(l) = self.leaf() {
+                    l.release_requested = true;
+                    if matches!(l.claim, Claim::Holding { .. }) {
+                        out.tell_agent(AgentMsg::ReleaseHold { leaf: out.plan.id });
+                    }
+                }
+            }
+        }
+    }
+
+    /// A decision round that reached a leaf (a one-leaf tree: the root is the leaf).
+    pub(super) fn leaf_bid(&mut self, round: u64) {
+        let out = self.out;
+        let offer = match (&self.core.role, &out.plan.kind) {
+            (
+                RoleState::Leaf(l),
+                PlanKind::Leaf {
+                    leaf, behaviour, ..
+                },
+            ) if self.takeable() => {
+                let p =
+                    behaviour.potential(leaf, out.ctx.body.as_ref()) / f64::from(1 + l.failures);
+                (p > 0.0).then_some(Offer {
+                    potential: p,
+                    leaf: out.plan.id,
+                })
+            }
+            _ => None,
+        };
+        out.up(
+            &self.core.parent,
+            NodeMsg::Goal(GoalMsg::Offer { round, offer }),
+            AgentMsg::RoundResult { round, offer },
+        );
+    }
+
+    fn start(&mut self, acq: u64) {
+        let out = self.out;
+        if !self.takeable() {
+            out.tell_agent(AgentMsg::AcquireFailed { acq });
+            return;
+        }
+        if let Some(l) = self.leaf() {
+            l.claim = Claim::Acquiring { acq };
+        }
+        out.up(
+            &self.core.parent,
+            NodeMsg::Goal(GoalMsg::Acquire {
+                acq,
+                child: out.index(),
+            }),
+            AgentMsg::Acquired { acq },
+        );
+    }
+
+    fn claim(&mut self, acq: u64) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        if l.claim != (Claim::Acquiring { acq }) {
+            return;
+        }
+        l.claim = Claim::Free;
+        if !self.takeable() {
+            out.tell_agent(AgentMsg::ClaimSettled { acq, won: false });
+            return;
+        }
+        let stamp = out.stamp();
+        let ballot = Ballot::open(stamp.clone(), out.ctx.gateway.live_peers());
+        let asked: Vec<AgentIx> = ballot.asked().collect();
+        if let Some(l) = self.leaf() {
+            l.claim = Claim::Claiming { acq, ballot };
+        }
+        for peer in asked {
+            out.send(peer, PeerMsg::Claim(stamp.clone()));
+        }
+        self.settle_claim();
+    }
+
+    /// Ends the claim once every living peer answered.
+    pub(super) fn settle_claim(&mut self) {
+        let out = self.out;
+        let active = self.core.active;
+        let Some(l) = self.leaf() else { return };
+        let Claim::Claiming { acq, ballot } = &l.claim else {
+            return;
+        };
+        let Some(verdict) = ballot.verdict() else {
+            return;
+        };
+        let (acq, stamp) = (*acq, ballot.stamp().clone());
+        if verdict == Verdict::Decided(()) {
+            l.done = true;
+        }
+        // A leaf deactivated meanwhile (its WHILE's holder died) is not started.
+        let won = verdict == Verdict::Won && !l.done && active;
+        l.claim = if won {
+            Claim::Working {
+                stamp: stamp.clone(),
+            }
+        } else {
+            Claim::Free
+        };
+        out.record(EventKind::Claim {
+            outcome: if won { "won" } else { "lost" }.into(),
+        });
+        if !won {
+            out.broadcast(PeerMsg::Release(stamp));
+        }
+        out.tell_agent(AgentMsg::ClaimSettled { acq, won });
+        self.update();
+    }
+
+    /// The agent restarted while the claim for `acq` was open: its answer may have been lost.
+    fn report_settled(&mut self, acq: u64) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        match &l.claim {
+            Claim::Claiming { acq: a, .. } if *a == acq => {} // still open: it will report
+            Claim::Working { .. } | Claim::Holding { .. } => {
+                out.tell_agent(AgentMsg::ClaimSettled { acq, won: true });
+            }
+            other => {
+                // The order to claim was lost with the mailbox: the acquisition is over.
+                if *other == (Claim::Acquiring { acq }) {
+                    l.claim = Claim::Free;
+                }
+                out.tell_agent(AgentMsg::ClaimSettled { acq, won: false });
+                self.update();
+            }
+        }
+    }
+
+    fn finished(&mut self, outcome: Outcome) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let (stamp, was_holding) = match std::mem::replace(&mut l.claim, Claim::Free) {
+            Claim::Working { stamp } => (stamp, false),
+            Claim::Holding { stamp } => (stamp, true),
+            other => {
+                l.claim = other;
+                return;
+            }
+        };
+        match outcome {
+            Outcome::Done => {
+                l.done = true;
+                out.broadcast(PeerMsg::Done);
+                self.update();
+            }
+            Outcome::Failed(_) => {
+                l.failures += 1;
+                if was_holding {
+                    out.broadcast(PeerMsg::Holding(false));
+                }
+                out.broadcast(PeerMsg::Release(stamp));
+                // The leaf is free again: `update` tells the parent so, and then the agent must
+                // decide again: its own round, started as the behaviour ended, may have reached
+                // the parent before this status did and found nothing to take.
+                self.update();
+                out.wake();
+            }
+        }
+    }
+
+    fn hold_started(&mut self) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let Claim::Working { stamp } = &l.claim else {
+            return;
+        };
+        l.claim = Claim::Holding {
+            stamp: stamp.clone(),
+        };
+        let release_now = l.release_requested;
+        out.broadcast(PeerMsg::Holding(true));
+        self.update();
+        if release_now {
+            out.tell_agent(AgentMsg::ReleaseHold { leaf: out.plan.id });
+        }
+    }
+
+    pub(super) fn leaf_peer(&mut self, from: AgentIx, msg: PeerMsg) {
+        let out = self.out;
+        match msg {
+            PeerMsg::Claim(stamp) => {
+                let verdict = self.judge_claim(from, stamp.clone());
+                out.send(from, PeerMsg::ClaimReply { stamp, verdict });
+            }
+            PeerMsg::ClaimReply { stamp, verdict } => {
+                let Some(l) = self.leaf() else { return };
+                if let Claim::Claiming { ballot, .. } = &mut l.claim {
+                    let reply = match verdict {
+                        ClaimVerdict::Ack => Reply::Ack,
+                        ClaimVerdict::Busy => Reply::Refuse,
+                        ClaimVerdict::Done => Reply::Decided(()),
+                    };
+                    if ballot.reply(from, &stamp, reply) {
+                        self.settle_claim();
+                    }
+                }
+            }
+            PeerMsg::Release(stamp) => {
+                let Some(l) = self.leaf() else { return };
+                if l.peer_claims.get(&from) == Some(&stamp) {
+                    l.peer_claims.remove(&from);
+                    out.wake();
+                }
+            }
+            PeerMsg::Done => self.peer_done(from),
+            PeerMsg::Holding(on) => {
+                let Some(l) = self.leaf() else { return };
+                let changed = if on {
+                    l.peer_holding.insert(from)
+                } else {
+                    l.peer_holding.remove(&from)
+                };
+                if changed {
+                    self.update();
+                }
+            }
+            PeerMsg::SyncRequest => {
+                let snapshot = self.snapshot();
+                out.send(from, PeerMsg::SyncReply(snapshot));
+            }
+            PeerMsg::SyncReply(snap) => self.reconcile(from, snap),
+            // OR messages: not for a leaf.
+            PeerMsg::Propose { .. }
+            | PeerMsg::ProposalReply { .. }
+            | PeerMsg::Withdraw(_)
+            | PeerMsg::Committed(_) => {}
+        }
+    }
+
+    /// A peer finished the leaf (or a survivor found it done).
+    pub(super) fn peer_done(&mut self, from: AgentIx) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        if l.claim.at_work() {
+            tracing::error!(node = %out.plan.path, agent = %out.ctx.name, "a peer finished a leaf this agent is working on");
+        }
+        l.peer_claims.remove(&from);
+        l.peer_holding.remove(&from);
+        if !l.done {
+            l.done = true;
+            self.update();
+        }
+    }
+
+    fn judge_claim(&mut self, from: AgentIx, stamp: Stamp) -> ClaimVerdict {
+        // A conflicting hold of mine, earlier or under way, beats a claim for this hold.
+        let hold_beaten = self.out.ctx.holds.beats(self.out.plan.id, &stamp);
+        let Some(l) = self.leaf() else {
+            return ClaimVerdict::Busy;
+        };
+        if l.done {
+            ClaimVerdict::Done
+        } else if hold_beaten || !accepts(l.claim.at_work(), l.claim.own_stamp(), &stamp) {
+            ClaimVerdict::Busy
+        } else {
+            l.peer_claims.insert(from, stamp);
+            ClaimVerdict::Ack
+        }
+    }
+
+    /// For a hold that admission governs: writes what this leaf knows into the agent's hold
+    /// book, and wakes the agent when someone left it (a conflicting hold may be free now).
+    pub(super) fn book_hold(&self) {
+        let RoleState::Leaf(l) = &self.core.role else {
+            return;
+        };
+        let ctx = self.out.ctx;
+        let id = self.out.plan.id;
+        if l.done && ctx.holds.leaf_done(id) {
+            self.out.wake();
+        }
+        if !ctx.holds.governs(id) {
+            return;
+        }
+        let entry = if l.done {
+            HoldEntry::default()
+        } else {
+            let mut agents: BTreeSet<AgentIx> = l
+                .peer_claims
+                .keys()
+                .chain(l.peer_holding.iter())
+                .copied()
+                .collect();
+            if l.claim.own_stamp().is_some() {
+                agents.insert(ctx.ix);
+            }
+            HoldEntry {
+                agents,
+                mine: l.claim.own_stamp().cloned(),
+                working: l.claim.at_work(),
+            }
+        };
+        if ctx.holds.sync(id, entry) {
+            self.out.wake();
+        }
+    }
+}
