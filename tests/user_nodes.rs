@@ -5,7 +5,7 @@ use grove_framework::runtime::{
     Act, Behaviour, BehaviourBook, Body, BodyError, BoxFuture, Delays, GoalRule, GoalView,
     IdealBody, Outcome, Team,
 };
-use grove_framework::task::{parse_with, GoalKind, Leaf};
+use grove_framework::task::{GoalKind, Leaf};
 use grove_framework::verify;
 use std::collections::HashSet;
 use std::sync::{Arc, Mutex};
@@ -59,11 +59,12 @@ impl GoalRule for Last {
 #[tokio::test(start_paused = true)]
 async fn failures_are_retried_and_custom_kinds_obeyed() {
     let rules = grove_nodes::standard_rules().with(GoalKind::Custom("LAST".into()), Arc::new(Last));
-    let tree = parse_with(
-        "(AND (LAST (PLACE a) (PLACE bb) (PLACE ccc)) (OR (PLACE d) (PLACE ee)) (PLACE fff))",
-        &["LAST"],
-    )
-    .unwrap();
+    // Registered once: the rule book's parser knows LAST from here on.
+    let tree = rules
+        .parse(
+            "(AND (LAST (PLACE a) (PLACE bb) (PLACE ccc)) (OR (PLACE d) (PLACE ee)) (PLACE fff))",
+        )
+        .unwrap();
     for agents in 1..=4 {
         let flaky = FlakyOnce {
             tried: Arc::new(Mutex::new(HashSet::new())),

@@ -86,6 +86,12 @@ impl RuleBook {
         self.rules.get(kind)
     }
 
+    /// Reads a tree in notation, knowing this book's custom goal kinds: a kind registered once
+    /// (with [`RuleBook::with`]) is understood by the parser too.
+    pub fn parse(&self, src: &str) -> Result<crate::task::Tree, crate::task::NotationError> {
+        crate::task::parse_with(src, &self.custom_heads())
+    }
+
     /// The head words of the custom kinds in the book, for reading trees that use them.
     pub fn custom_heads(&self) -> Vec<&str> {
         self.rules
