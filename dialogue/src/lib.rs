@@ -13,6 +13,9 @@
 //!   [`DialogueManager`] — the same as a ractor actor, one message enum ([`DialogueMsg`]).
 //!   It carries tasks out through a [`TaskRunner`], which the runtime provides.
 //! * [`Library`] — stored tasks, one YAML file each, written atomically.
+//! * [`Person`] — the person a robot talks to (scripted, terminal, later speech), and yes/no
+//!   dialogues run over it by [`talk`]: the fault [`Recovery`] of figure 5.3 and the
+//!   [`Collision`] question of section 6.1.3.
 //!
 //! On the command line: `grove parse "<sentence>" [--yaml] [--library DIR]`,
 //! `grove teach [--library DIR] [--script FILE]` and `grove tasks [--library DIR]`; the
@@ -25,20 +28,29 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod collision;
 mod error;
 pub mod grammar;
 mod known;
 pub mod lexicon;
 pub mod library;
 mod manager;
+pub mod person;
+pub mod recovery;
 pub mod runner;
 pub mod teach;
 mod words;
 
+pub use collision::{Collision, CollisionOutcome};
 pub use error::{InstructionError, Place, Problem};
 pub use grammar::{parse, parse_instruction, Instruction};
 pub use known::{KnownTasks, NoTasks};
 pub use library::{check_name, default_dir, Library, LibraryError, LoadProblem, Stored};
 pub use manager::{DialogueError, DialogueHandle, DialogueManager, DialogueMsg, Voice};
+pub use person::{
+    talk, talk_with, Answer, Flow, Line, LineKind, Person, PersonError, ScriptedPerson,
+    TerminalPerson, Transcript, Turn,
+};
+pub use recovery::{IssueKind, Recovery, Resolution};
 pub use runner::{PrintingRunner, RecordingRunner, TaskRunner};
 pub use teach::Conversation;
