@@ -48,8 +48,8 @@ pub use known::{KnownTasks, NoTasks};
 pub use library::{check_name, default_dir, Library, LibraryError, LoadProblem, Stored};
 pub use manager::{DialogueError, DialogueHandle, DialogueManager, DialogueMsg, Voice};
 pub use person::{
-    talk, talk_with, Answer, Flow, Line, LineKind, Person, PersonError, ScriptedPerson,
-    TerminalPerson, Transcript, Turn,
+    talk, talk_with, Answer, Face, FaceError, Flow, Line, LineKind, Person, PersonError,
+    ScriptedPerson, TerminalPerson, Transcript, Turn,
 };
 pub use recovery::{IssueKind, Recovery, Resolution};
 pub use runner::{PrintingRunner, RecordingRunner, TaskRunner};

@@ -14,6 +14,7 @@
 //! Both methods return boxed futures, so a tokio actor can await a person without blocking
 //! the runtime: the terminal face reads on tokio's blocking pool.
 
+mod face;
 mod scripted;
 mod talk;
 mod terminal;
@@ -22,6 +23,7 @@ use grove_framework::runtime::BoxFuture;
 use std::fmt;
 use thiserror::Error;
 
+pub use face::{Face, FaceError};
 pub use scripted::{AnswersError, ScriptedPerson};
 pub use talk::{talk, talk_with, Flow, Line, LineKind, Transcript, Turn};
 pub use terminal::TerminalPerson;
