@@ -9,6 +9,7 @@
 
 pub mod body;
 pub mod compare;
+pub mod disturb;
 pub mod faults;
 pub mod grasp;
 pub mod profile;
