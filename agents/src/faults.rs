@@ -17,8 +17,8 @@
 //! the motion was being executed"). A [`Watch`] follows one attempt at one leaf: it numbers
 //! PickAndPlace's step events (the behaviour reports `above_pick` twice and `above_place`
 //! twice), remembers whether the object was gripped, and asks the book at the start and end of
-//! every step. No actor here: the runtime runs a watch per attempt inside the agent's monitor
-//! actor.
+//! every step. [`SimSensors`] is the [`SensorView`] of a simulated robot. No actor here: the
+//! runtime runs a watch per attempt inside the agent's monitor actor.
 
 use grove_dialogue::IssueKind;
 use std::collections::BTreeSet;
@@ -418,6 +418,71 @@ impl Watch {
     pub fn handed_over(&mut self) {
         self.gripped = true;
         self.next = Some(PickStep::AbovePlace);
+    }
+}
+
+/// How far (metres) an object may lie from where an attempt found it and still be seen there
+/// (a failed grasp knocks it up to about 4 cm aside).
+pub const SIGHT: f32 = 0.05;
+
+/// What a simulated robot's sensors see in the shared world during one attempt at `object`:
+/// the object is seen while the robot holds it, or while it lies free within [`SIGHT`] of where
+/// it was when the attempt began; gone once anyone else has it or it was moved away (however
+/// the run models the person's take). The reach check is the world's own
+/// ([`World::reaches`](crate::world::World::reaches)) from the robot's shoulder to the object.
+pub struct SimSensors {
+    world: crate::world::SharedWorld,
+    robot: usize,
+    object: String,
+    start: Option<nalgebra::Point3<f32>>,
+}
+
+impl SimSensors {
+    /// The view of `robot` (its index in the world) for an attempt at `object` starting now.
+    pub fn new(world: crate::world::SharedWorld, robot: usize, object: &str) -> SimSensors {
+        let start = {
+            let w = crate::world::lock(&world);
+            w.object(object)
+                .map(|o| nalgebra::Point3::from(w.objects[o].pose.translation.vector))
+        };
+        SimSensors {
+            world,
+            robot,
+            object: object.to_string(),
+            start,
+        }
+    }
+}
+
+impl SensorView for SimSensors {
+    fn sees(&self, object: &str) -> bool {
+        let w = crate::world::lock(&self.world);
+        let Some(o) = w.object(object) else {
+            return false;
+        };
+        if w.robots.get(self.robot).and_then(|r| r.holding) == Some(o) {
+            return true;
+        }
+        if w.objects[o].held_by.is_some() {
+            return false;
+        }
+        let at = nalgebra::Point3::from(w.objects[o].pose.translation.vector);
+        match self.start {
+            Some(start) if object == self.object => (at - start).norm() <= SIGHT,
+            _ => true,
+        }
+    }
+
+    fn within_reach(&self, object: &str) -> bool {
+        let w = crate::world::lock(&self.world);
+        let Some(o) = w.object(object) else {
+            return false;
+        };
+        if self.robot >= w.robots.len() {
+            return false;
+        }
+        let at = nalgebra::Point3::from(w.objects[o].pose.translation.vector);
+        w.reaches(self.robot, &at)
     }
 }
 
