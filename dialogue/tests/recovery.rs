@@ -247,3 +247,26 @@ async fn a_person_who_leaves_ends_the_dialogue_with_an_error() {
         "no answer from the person: the terminal ended"
     );
 }
+
+#[tokio::test(start_paused = true)]
+async fn the_driver_runs_in_a_spawned_task_while_others_go_on() {
+    // An actor's handler is a spawned task: the dialogue's future must be Send + 'static when
+    // it owns its person, and must not hold up the other tasks.
+    let person: std::sync::Arc<dyn grove_dialogue::Person> =
+        std::sync::Arc::new(ScriptedPerson::new([Answer::No, Answer::No]));
+    let other = tokio::spawn(async {
+        tokio::time::sleep(std::time::Duration::from_secs(1)).await;
+        "the other robot went on"
+    });
+    let dialogue = tokio::spawn(async move {
+        talk(
+            &*person,
+            "robot1",
+            Recovery::new(IssueKind::Unreachable, "purple_top"),
+        )
+        .await
+    });
+    let (r, _) = dialogue.await.unwrap().unwrap();
+    assert_eq!(r, Resolution::RobotRetry);
+    assert_eq!(other.await.unwrap(), "the other robot went on");
+}
