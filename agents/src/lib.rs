@@ -4,7 +4,9 @@
 //! only), each robot's [`body`] (the framework's `Body` interface), capability [`profile`]s,
 //! geometric [`grasp`] scoring, [`scenario`]s that put a task, a team and a table together, and
 //! [`trials`] that run one task many times and count the order objects were grabbed in, and
-//! the [`compare`]ison of allocation metrics of the dissertation's section 7.2.
+//! the [`compare`]ison of allocation metrics of the dissertation's section 7.2. For fault
+//! recovery (chapter 5): the [`faults`] monitors over PickAndPlace's steps, and the
+//! [`disturb`]ance file saying what a simulated person does to the world.
 #![warn(missing_docs)]
 
 pub mod body;
