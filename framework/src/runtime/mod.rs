@@ -32,9 +32,31 @@
 //!   under way to one chain of nested WHILEs, and keeps an agent off a hold whose action would
 //!   then have nobody able left; with more agents than WHILEs nest deep (`Team::check`), no
 //!   team ends up with every free arm holding.
-//! - **Supervision**: each agent supervises its node actors; a failed node actor is restarted
-//!   over its kept state and resynchronises with its neighbours and peers; what the agent told
-//!   a leaf that died before hearing it (`holding`, the behaviour's end) is said again.
+//! - **Supervision**, as OTP does it ([`RestartLimit`]):
+//!
+//!   ```text
+//!   team supervisor ── restarts a failed agent over its kept state (3 times a minute), else
+//!   │                  declares it dead; kills and late joins on schedule; ends the run when
+//!   │                  every living agent saw the task done, or nobody can make progress
+//!   └── agent ── restarts a failed node actor over its kept state (20 times in 5 s), else
+//!       │        fails to the team
+//!       ├── node actors (one per tree node)
+//!       └── gateway: the agent's one path to its peers
+//!   ```
+//!
+//!   A restarted node actor resynchronises with its neighbours and peers; what the agent told a
+//!   leaf that died before hearing it (`holding`, the behaviour's end) is said again.
+//! - **Peers that die or join**: the transport says who is alive ([`PeerTransport`],
+//!   [`Inbox::peer`]). A dead peer is left out of every claim and commitment still open, its
+//!   claims and holds are forgotten (a leaf it was doing is free again, or done when the world
+//!   shows it done), and the agents it was needed by carry on. A peer that joins late asks its
+//!   peers what they know and is asked in every agreement still open.
+//! - **Lossy links**: each agent's gateway numbers its messages per link, resends them until
+//!   acknowledged and drops duplicates, so the node protocol sees every message once, in order,
+//!   whatever the transport does ([`LinkFaults`] loses and repeats them on purpose).
+//! - **No silent stall**: when no living agent can make progress (each idle or holding, no
+//!   message moving for a while), the run ends with a [`Stall`] naming the first leaf nobody
+//!   can do and why, instead of waiting for its time limit.
 //!
 //! Everything is event-driven: no loop polls, nothing sleeps but the arm's motions, and an idle
 //! team costs nothing.
