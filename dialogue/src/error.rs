@@ -106,9 +106,21 @@ pub enum Problem {
     /// A quantity word (`all`, `some`, `each`), which section 4.3.2.2 leaves out.
     #[error("quantity words like `{0}` are not understood: name each object")]
     Quantifier(String),
-    /// A pronoun that would need an earlier sentence.
-    #[error("`{0}` would need an earlier sentence: name the object")]
+    /// A pronoun with no earlier object of the instruction to refer to (or one that cannot
+    /// be a place).
+    #[error("`{0}` has no earlier object to refer to: name the object")]
     Pronoun(String),
+    /// A word where a step starts that is no verb of the lexicon and no taught verb.
+    #[error("`{0}` is not a verb I know: start the step with what to do, as in `place the cup`")]
+    UnknownVerb(String),
+    /// An adverb or order word where an object or verb should be.
+    #[error("`{0}` cannot be part of an object or a step here: say the order with `then`, `before` or `after`, and leave out how")]
+    Adverb(String),
+    /// A fronted clause (`while holding the bar`, `after placing the cup`) with no step after it.
+    #[error(
+        "`{0}` needs the main step after it, following a comma, as in `{0} the bar, place the cup`"
+    )]
+    FrontedWithoutMain(String),
     /// A second place for an object that already has one.
     #[error("`{object}` already goes `{relation}` `{target}`: one place per object")]
     TwoPlaces {
@@ -125,7 +137,7 @@ pub enum Problem {
     /// A list comma that no `and`, `or` or `then` follows.
     #[error("a list needs `and`, `or` or `then` before its last item")]
     UnfinishedList,
-    /// A sentence stop before the end.
+    /// A sentence stop inside a clause that needs more (a fronted `while …` clause).
     #[error("`{0}` ends the sentence before the instruction does: join the steps with `then`")]
     EarlyStop(String),
 }

@@ -1,7 +1,7 @@
 //! The tasks an instruction may name: "sandwich and tea" (table 4.2).
 
 use grove_framework::task::Tree;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// A lookup of the tasks already learned, by name. Names are lower-case words joined by `_`
 /// (`tea_time`); the instruction "tea time" (or "tea-time") names `tea_time`.
@@ -13,6 +13,10 @@ pub trait KnownTasks {
     /// Whether no task is known (lets the parser skip looking names up).
     fn is_empty(&self) -> bool {
         self.names().is_empty()
+    }
+    /// Whether the user taught `word` (lower case) as a verb, beyond the verb lexicon.
+    fn knows_verb(&self, _word: &str) -> bool {
+        false
     }
 }
 
@@ -55,5 +59,25 @@ impl KnownTasks for HashMap<String, Tree> {
     }
     fn is_empty(&self) -> bool {
         HashMap::is_empty(self)
+    }
+}
+
+/// Verbs the user taught and no tasks: for parsing an instruction on its own with them
+/// (`TaughtVerbs(["frobnicate".into()].into())`).
+#[derive(Clone, Debug, Default)]
+pub struct TaughtVerbs(pub BTreeSet<String>);
+
+impl KnownTasks for TaughtVerbs {
+    fn task(&self, _name: &str) -> Option<&Tree> {
+        None
+    }
+    fn names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn is_empty(&self) -> bool {
+        true
+    }
+    fn knows_verb(&self, word: &str) -> bool {
+        self.0.contains(word)
     }
 }

@@ -1,10 +1,12 @@
 //! The closed word classes of the instruction grammar: determiners, conjunctions, location
 //! prepositions, particles, pronouns and the few words the grammar refuses.
 //!
-//! Open classes (verbs, adjectives, nouns) are *not* listed: any word can be a verb or a noun,
-//! and its place in the sentence decides which. The short list of common verbs only helps
-//! to tell a new clause from another object after a conjunction (`… then stack cups`), and to
-//! turn `-ing` forms back into verbs (`placing` → `place`).
+//! Verbs are the words of the verb lexicon ([`crate::verbs`], over a thousand action verbs
+//! kept as data) and the verbs the user taught; adjectives and nouns are not listed: a word's
+//! place in the noun phrase decides which it is. The short list of common verbs below helps
+//! to tell a new clause from another object after a conjunction (`… then stack cups`).
+//! Manner and time adverbs (`quickly`, `again`) are listed only to be refused, so that they
+//! never end up as the name of an object.
 
 use std::sync::OnceLock;
 
@@ -171,6 +173,89 @@ static COMMON_VERBS: WordSet = WordSet::new(&[
     "wrap", "bring", "sing", "string", "swing", "ring", "wring", "sling",
 ]);
 
+/// Manner, time and place adverbs: never part of an object's name, never a verb. The grammar
+/// refuses them where a noun or a verb should be (order words have their own rules).
+static ADVERBS: WordSet = WordSet::new(&[
+    "quickly",
+    "slowly",
+    "carefully",
+    "gently",
+    "softly",
+    "firmly",
+    "tightly",
+    "loosely",
+    "fast",
+    "immediately",
+    "again",
+    "also",
+    "too",
+    "there",
+    "here",
+    "later",
+    "soon",
+    "first",
+    "firstly",
+    "finally",
+    "lastly",
+    "afterwards",
+    "afterward",
+    "now",
+    "already",
+    "still",
+    "just",
+    "always",
+    "never",
+    "sometimes",
+    "often",
+    "twice",
+    "once",
+    "together",
+    "apart",
+    "aside",
+    "somewhere",
+    "anywhere",
+    "everywhere",
+    "elsewhere",
+    "properly",
+    "neatly",
+    "quietly",
+    "safely",
+    "securely",
+    "steadily",
+    "smoothly",
+    "precisely",
+    "exactly",
+    "straight",
+    "instead",
+    "meanwhile",
+    "please",
+    "kindly",
+    "thanks",
+    "maybe",
+    "perhaps",
+    "really",
+    "simply",
+    "right_away",
+    "asap",
+    "before",
+    "gingerly",
+    "rapidly",
+    "swiftly",
+    "hastily",
+    "eventually",
+    "subsequently",
+    "else",
+]);
+
+/// Verbs of motion along a path, for which `after` is a place (`chase the man after the car`,
+/// `move the box after the table`, as section 4.3.2.3 lists it); after any other verb `after`
+/// states the order (`place the cup after the sugar`).
+static MOTION_VERBS: WordSet = WordSet::new(&[
+    "move", "push", "pull", "chase", "follow", "run", "walk", "go", "drive", "roll", "slide",
+    "drag", "carry", "steer", "guide", "lead", "fly", "swim", "race", "hurry", "trail", "come",
+    "ride", "travel", "wheel", "tow", "haul", "shove", "kick", "throw", "toss",
+]);
+
 /// A conjunction of the grammar.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Conj {
@@ -182,6 +267,10 @@ pub(crate) enum Conj {
     Then,
     /// `while`.
     While,
+    /// `before`: the left side is carried out first.
+    Before,
+    /// `after` (said as an order word): the right side is carried out first.
+    After,
 }
 
 /// The conjunction a word is, if it is one.
@@ -191,6 +280,7 @@ pub(crate) fn conjunction(word: &str) -> Option<Conj> {
         "or" => Some(Conj::Or),
         "then" => Some(Conj::Then),
         "while" => Some(Conj::While),
+        "before" => Some(Conj::Before),
         _ => None,
     }
 }
@@ -240,6 +330,17 @@ pub(crate) fn is_common_verb(word: &str) -> bool {
     COMMON_VERBS.contains(word)
 }
 
+/// Whether `word` is an adverb the grammar refuses where a noun or verb should be.
+pub(crate) fn is_adverb(word: &str) -> bool {
+    ADVERBS.contains(word)
+}
+
+/// Whether `verb` (the word, lower case) moves something along a path, so that `after` is a
+/// place for it.
+pub(crate) fn is_motion_verb(verb: &str) -> bool {
+    MOTION_VERBS.contains(verb)
+}
+
 /// The longest location preposition that starts `words`, as the number of words it takes.
 pub(crate) fn preposition_at(words: &[&str]) -> Option<usize> {
     let first = words.first()?;
@@ -265,14 +366,16 @@ pub(crate) fn is_function_word(word: &str) -> bool {
         || is_correlative(word)
         || is_pronoun(word)
         || is_robot_word(word)
+        || is_adverb(word)
         || preposition_at(&[word]).is_some()
 }
 
 /// The base form of a verb said in its `-ing` form (`holding` → `hold`, `placing` → `place`,
 /// `putting` → `put`); other words come back unchanged.
 pub(crate) fn base_form(word: &str) -> String {
+    let is_verb = |w: &str| is_common_verb(w) || crate::verbs::is_lexicon_verb(w);
     let chars: Vec<char> = word.chars().collect();
-    if chars.len() <= 4 || !word.ends_with("ing") || is_common_verb(word) {
+    if chars.len() <= 4 || !word.ends_with("ing") || is_verb(word) {
         return word.to_string();
     }
     let stem: String = chars[..chars.len() - 3].iter().collect();
@@ -282,17 +385,20 @@ pub(crate) fn base_form(word: &str) -> String {
         && !is_vowel(stem_chars[stem_chars.len() - 1]);
     let undoubled: String = stem_chars[..stem_chars.len() - 1].iter().collect();
     let with_e = format!("{stem}e");
-    if is_common_verb(&stem) {
+    let last = stem_chars[stem_chars.len() - 1];
+    if doubled && !matches!(last, 'l' | 's' | 'z' | 'f') && is_verb(&undoubled) {
+        return undoubled;
+    }
+    if is_verb(&stem) {
         return stem;
     }
-    if is_common_verb(&with_e) {
+    if is_verb(&with_e) {
         return with_e;
     }
-    if doubled && is_common_verb(&undoubled) {
+    if doubled && is_verb(&undoubled) {
         return undoubled;
     }
     // Not a verb we know: the regular spelling rules.
-    let last = stem_chars[stem_chars.len() - 1];
     if stem_chars.len() == 2 && last == 'y' {
         // tying → tie, lying → lie
         return format!("{}ie", stem_chars[0]);

@@ -25,6 +25,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod discourse;
 mod error;
 pub mod grammar;
 mod known;
@@ -33,12 +34,15 @@ pub mod library;
 mod manager;
 pub mod runner;
 pub mod teach;
+pub mod verbs;
 mod words;
 
 pub use error::{InstructionError, Place, Problem};
 pub use grammar::{parse, parse_instruction, Instruction};
-pub use known::{KnownTasks, NoTasks};
-pub use library::{check_name, default_dir, Library, LibraryError, LoadProblem, Stored};
+pub use known::{KnownTasks, NoTasks, TaughtVerbs};
+pub use library::{
+    check_name, check_verb, default_dir, Library, LibraryError, LoadProblem, Stored, VERBS_FILE,
+};
 pub use manager::{DialogueError, DialogueHandle, DialogueManager, DialogueMsg, Voice};
 pub use runner::{PrintingRunner, RecordingRunner, TaskRunner};
 pub use teach::Conversation;

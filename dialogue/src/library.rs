@@ -14,16 +14,22 @@
 //! load. Files whose names start with `.` (such as an interrupted write's temporary file) are
 //! skipped.
 //!
+//! Verbs the user taught (beyond the verb lexicon) are kept in the same folder, one a line in
+//! [`VERBS_FILE`] (`verbs.txt`, not a task file), and the parser takes them as verbs.
+//!
 //! The folder is `--library DIR` on the command line, else `$GROVE_LIBRARY`, else
 //! `./grove-tasks` ([`default_dir`]).
 
 use crate::known::KnownTasks;
 use crate::lexicon;
 use grove_framework::task::{write_atomically, TaskFile, Tree};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// The file of the library folder that keeps the taught verbs, one a line.
+pub const VERBS_FILE: &str = "verbs.txt";
 
 /// The environment variable naming the library folder.
 pub const LIBRARY_ENV: &str = "GROVE_LIBRARY";
@@ -63,6 +69,14 @@ pub enum LibraryError {
         dir: PathBuf,
         /// Why.
         source: std::io::Error,
+    },
+    /// A word that cannot be taught as a verb.
+    #[error("`{word}` cannot be taught as a verb: {why}")]
+    BadVerb {
+        /// The word as given.
+        word: String,
+        /// Why not.
+        why: &'static str,
     },
     /// A task file could not be written.
     #[error("cannot write {file}: {source}")]
@@ -147,6 +161,7 @@ pub struct Library {
     dir: PathBuf,
     tasks: BTreeMap<String, Tree>,
     files: BTreeMap<String, PathBuf>,
+    verbs: BTreeSet<String>,
 }
 
 impl Library {
@@ -159,10 +174,37 @@ impl Library {
             dir: dir.clone(),
             tasks: BTreeMap::new(),
             files: BTreeMap::new(),
+            verbs: BTreeSet::new(),
         };
         let mut problems = Vec::new();
         if !dir.exists() {
             return Ok((library, problems));
+        }
+        let verbs_file = dir.join(VERBS_FILE);
+        if verbs_file.is_file() {
+            match std::fs::read_to_string(&verbs_file) {
+                Ok(text) => {
+                    for (n, line) in text.lines().enumerate() {
+                        let line = line.trim();
+                        if line.is_empty() || line.starts_with('#') {
+                            continue;
+                        }
+                        match check_verb(line) {
+                            Ok(verb) => {
+                                library.verbs.insert(verb);
+                            }
+                            Err(e) => problems.push(LoadProblem {
+                                file: verbs_file.clone(),
+                                problem: format!("line {}: {e}", n + 1),
+                            }),
+                        }
+                    }
+                }
+                Err(e) => problems.push(LoadProblem {
+                    file: verbs_file.clone(),
+                    problem: e.to_string(),
+                }),
+            }
         }
         let read = |source| LibraryError::ReadDir {
             dir: dir.clone(),
@@ -284,9 +326,65 @@ impl Library {
     }
 }
 
+impl Library {
+    /// The verbs taught so far (beyond the lexicon), sorted.
+    pub fn taught_verbs(&self) -> impl Iterator<Item = &str> {
+        self.verbs.iter().map(String::as_str)
+    }
+
+    /// Teaches `word` as a verb and keeps it in the folder's [`VERBS_FILE`] (written
+    /// atomically). Returns whether it is new (a verb of the lexicon is not new).
+    pub fn teach_verb(&mut self, word: &str) -> Result<bool, LibraryError> {
+        let verb = check_verb(word)?;
+        if self.verbs.contains(&verb) || crate::verbs::is_lexicon_verb(&verb) {
+            return Ok(false);
+        }
+        let mut all = self.verbs.clone();
+        all.insert(verb.clone());
+        std::fs::create_dir_all(&self.dir).map_err(|source| LibraryError::CreateDir {
+            dir: self.dir.clone(),
+            source,
+        })?;
+        let mut text = String::from("# Verbs taught to grove, one a line.\n");
+        for v in &all {
+            text.push_str(v);
+            text.push('\n');
+        }
+        let file = self.dir.join(VERBS_FILE);
+        write_atomically(&file, text.as_bytes())
+            .map_err(|source| LibraryError::Write { file, source })?;
+        self.verbs = all;
+        tracing::info!(%verb, "taught verb");
+        Ok(true)
+    }
+}
+
+/// The stored form of a verb to teach: one lower-case word of letters (and `-`), no word of
+/// the grammar's own (`the`, `and`, `on`, `quickly` …).
+pub fn check_verb(word: &str) -> Result<String, LibraryError> {
+    let verb = word.trim().to_lowercase();
+    let bad = |why| LibraryError::BadVerb {
+        word: word.trim().to_string(),
+        why,
+    };
+    if verb.is_empty() || verb.len() > MAX_NAME {
+        return Err(bad("a verb is one word of 1 to 64 letters"));
+    }
+    if !verb.chars().all(|c| c.is_alphabetic() || c == '-') {
+        return Err(bad("a verb is one word of letters"));
+    }
+    if lexicon::is_function_word(&verb) || lexicon::is_common_adjective(&verb) {
+        return Err(bad("it is a word of the grammar's own"));
+    }
+    Ok(verb)
+}
+
 impl KnownTasks for Library {
     fn task(&self, name: &str) -> Option<&Tree> {
         self.tasks.get(name)
+    }
+    fn knows_verb(&self, word: &str) -> bool {
+        self.verbs.contains(word)
     }
     fn names(&self) -> Vec<String> {
         self.tasks.keys().cloned().collect()

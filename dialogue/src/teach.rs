@@ -18,10 +18,19 @@
 //!   to repeat; nothing taught so far is lost.
 //! * Also understood: "undo" (drops the last step), "cancel recipe", "list recipes". Outside a
 //!   recipe, an instruction or a stored task's name is carried out at once.
+//! * Instructions take every phrasing the parser does (pronouns, order words, several
+//!   sentences, fillers). When one is refused but a small change would make it clear, the
+//!   robot asks back: "Did you mean: place the cup, then the sugar, then the tea?" — a list
+//!   with no joint before its last item gets `then`s, a misspelt verb the lexicon verb one
+//!   letter away. "yes" takes the suggestion, "no" asks to repeat.
+//! * "teach the verb frobnicate" (or "frobnicate is a verb") adds a verb beyond the lexicon;
+//!   the library keeps it.
 
+use crate::error::{InstructionError, Problem};
 use crate::grammar::parse_instruction;
 use crate::library::{check_name, Library};
 use crate::runner::TaskRunner;
+use crate::verbs::nearest_verb;
 use grove_framework::task::{Node, Tree};
 
 /// Where the robot's lines go as they are said (before any task is carried out), e.g. a
@@ -61,6 +70,21 @@ const LIST: &[&str] = &[
     "what recipes do you know",
     "which recipes do you know",
 ];
+/// Answers that take the robot's "Did you mean: …?" suggestion, and that turn it down.
+const YES: &[&str] = &[
+    "yes",
+    "yes please",
+    "yeah",
+    "yep",
+    "right",
+    "correct",
+    "exactly",
+    "ok",
+];
+const NO: &[&str] = &["no", "nope", "no thanks", "wrong"];
+/// Ways to teach a verb: before the word, and after it.
+const VERB_PREFIXES: &[&str] = &["teach the verb ", "learn the verb ", "the verb "];
+const VERB_SUFFIXES: &[&str] = &[" is a verb", " is an action"];
 /// Words that may come before the name when the robot asks for it ("Make sandwich.").
 const NAME_PREFIXES: &[&str] = &[
     "the name is ",
@@ -101,6 +125,8 @@ pub struct Conversation<R: TaskRunner> {
     runner: R,
     voice: Option<Box<dyn Voice>>,
     phase: Phase,
+    /// The instruction the robot asked "Did you mean: …?" about, waiting for yes or no.
+    suggestion: Option<String>,
 }
 
 impl<R: TaskRunner> Conversation<R> {
@@ -111,6 +137,7 @@ impl<R: TaskRunner> Conversation<R> {
             runner,
             voice: None,
             phase: Phase::Idle,
+            suggestion: None,
         }
     }
 
@@ -141,15 +168,32 @@ impl<R: TaskRunner> Conversation<R> {
     /// Hears one line of the human and answers it. Returns the robot's lines in order (an empty
     /// line gets no answer).
     pub async fn hear(&mut self, line: &str) -> Vec<String> {
-        let said = clean(line);
+        let mut said = clean(line);
         let mut out = Vec::new();
         if said.is_empty() {
             return out;
         }
         tracing::info!(human = %said, phase = self.phase_name(), "dialogue: heard");
         let key = said.to_lowercase();
+        let key = key.trim_end_matches(['.', '!', '?', ',']).trim();
+        if let Some(suggestion) = self.suggestion.take() {
+            if YES.contains(&key) {
+                said = suggestion;
+            } else if NO.contains(&key) {
+                self.say(&mut out, "Ok. Please repeat the instruction.".into());
+                return out;
+            }
+        }
+        let key = said.to_lowercase();
         let key = key.trim_end_matches(['.', '!', '?']).trim();
-        if MAKE.contains(&key) {
+        if let Some(word) = verb_to_teach(key) {
+            let line = match self.library.teach_verb(word) {
+                Ok(true) => format!("Ok, `{word}` is a verb now."),
+                Ok(false) => format!("I know the verb `{word}` already."),
+                Err(e) => format!("Sorry, {e}."),
+            };
+            self.say(&mut out, line);
+        } else if MAKE.contains(&key) {
             match &self.phase {
                 Phase::Teaching { name, .. } => {
                     let line = format!(
@@ -237,11 +281,25 @@ impl<R: TaskRunner> Conversation<R> {
                 self.say(out, format!("Ok, {}.", echo(said)));
                 self.run(&instruction.tree, out).await;
             }
-            Err(e) => self.say(
-                out,
-                format!("Sorry, I did not understand: {e}. Please repeat the instruction."),
-            ),
+            Err(e) => self.sorry(said, &e, out),
         }
+    }
+
+    /// Says what was not understood: asks back "Did you mean: …?" when a small change makes
+    /// the instruction clear, else asks to repeat it.
+    fn sorry(&mut self, said: &str, e: &InstructionError, out: &mut Vec<String>) {
+        if let Some(suggestion) = suggest(said, e, &self.library) {
+            let line = format!("Did you mean: {}?", echo(&suggestion));
+            self.suggestion = Some(suggestion);
+            return self.say(out, line);
+        }
+        let mut line = format!("Sorry, I did not understand: {e}. Please repeat the instruction.");
+        if let Some(Problem::UnknownVerb(word)) = e.problem() {
+            line.push_str(&format!(
+                " If `{word}` is a verb, say \"teach the verb {word}\"."
+            ));
+        }
+        self.say(out, line);
     }
 
     fn naming(&mut self, key: &str, out: &mut Vec<String>) {
@@ -315,10 +373,7 @@ impl<R: TaskRunner> Conversation<R> {
                 }
                 steps.push(step);
             }
-            Err(e) => self.say(
-                out,
-                format!("Sorry, I did not understand: {e}. Please repeat the instruction."),
-            ),
+            Err(e) => self.sorry(said, &e, out),
         }
         self.phase = Phase::Teaching { name, steps };
     }
@@ -366,6 +421,52 @@ impl<R: TaskRunner> Conversation<R> {
             }
         }
     }
+}
+
+/// The word of a line that teaches a verb ("teach the verb frobnicate", "frobnicate is a
+/// verb"), if the line is one.
+fn verb_to_teach(key: &str) -> Option<&str> {
+    let word = VERB_PREFIXES
+        .iter()
+        .find_map(|p| key.strip_prefix(p))
+        .or_else(|| VERB_SUFFIXES.iter().find_map(|s| key.strip_suffix(s)))?
+        .trim()
+        .trim_matches(|c| matches!(c, '`' | '\'' | '"'));
+    (!word.is_empty() && !word.contains(' ')).then_some(word)
+}
+
+/// An instruction close to `said` that parses, for "Did you mean: …?": a list with no joint
+/// before its last item (`place the cup, the sugar, the tea`) gets `then` after each comma;
+/// a word that is no verb gets the lexicon verb one letter away (`plcae` → `place`).
+fn suggest(said: &str, e: &InstructionError, library: &Library) -> Option<String> {
+    let candidate = match e.problem()? {
+        Problem::UnfinishedList => {
+            let mut text = String::new();
+            for (k, part) in said.split(',').enumerate() {
+                if k > 0 {
+                    let rest = part.trim_start().to_lowercase();
+                    let joined = ["and ", "or ", "then "].iter().any(|j| rest.starts_with(j));
+                    text.push_str(if joined { "," } else { ", then" });
+                }
+                text.push_str(part);
+            }
+            text
+        }
+        Problem::UnknownVerb(word) => {
+            let place = e.place()?;
+            let verb = nearest_verb(word)?;
+            let start = said
+                .char_indices()
+                .nth(place.column.checked_sub(1)?)
+                .map(|(b, _)| b)?;
+            let end = start + place.text.len();
+            format!("{}{verb}{}", said.get(..start)?, said.get(end..)?)
+        }
+        _ => return None,
+    };
+    parse_instruction(&candidate, library)
+        .is_ok()
+        .then_some(candidate)
 }
 
 /// The line as said: trimmed, without surrounding quotes or spaces in a row.

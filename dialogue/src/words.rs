@@ -29,7 +29,8 @@ fn is_word_char(c: char) -> bool {
 }
 
 /// Splits `src` into tokens. Double quotes are ignored; sentence stops at the end are dropped
-/// (a stop before the end is an error, as is any character no word or mark can hold).
+/// (a stop before the end separates sentences); any character no word or mark can hold is an
+/// error.
 pub(crate) fn tokenize(src: &str) -> Result<Vec<Token>, InstructionError> {
     let mut out: Vec<Token> = Vec::new();
     let mut word: Option<(String, usize)> = None;
@@ -96,12 +97,6 @@ pub(crate) fn tokenize(src: &str) -> Result<Vec<Token>, InstructionError> {
     while out.last().is_some_and(|t| t.kind == Kind::Stop) {
         out.pop();
     }
-    if let Some(stop) = out.iter().find(|t| t.kind == Kind::Stop) {
-        return Err(InstructionError::At {
-            at: stop.place.clone(),
-            problem: Problem::EarlyStop(stop.word.clone()),
-        });
-    }
     Ok(out)
 }
 
@@ -120,11 +115,11 @@ mod tests {
     }
 
     #[test]
-    fn refuses_odd_characters_and_early_stops() {
+    fn refuses_odd_characters_and_keeps_inner_stops() {
         let e = tokenize("place the c@p").unwrap_err();
         assert_eq!(e.place().map(|p| p.column), Some(12));
-        let e = tokenize("place the cup. place the tea").unwrap_err();
-        assert_eq!(e.problem(), Some(&Problem::EarlyStop(".".into())));
+        let toks = tokenize("place the cup. place the tea.").unwrap();
+        assert_eq!(toks.iter().filter(|t| t.kind == Kind::Stop).count(), 1);
         assert!(tokenize("place the - cup").is_err());
     }
 }

@@ -1,7 +1,7 @@
 //! The grammar beyond the dissertation's examples: verbs, particles, conjunctions, places,
 //! and the refusals.
 
-use grove_dialogue::{parse, parse_instruction, InstructionError, Problem};
+use grove_dialogue::{parse, parse_instruction, InstructionError, Problem, TaughtVerbs};
 use grove_framework::task;
 use std::collections::BTreeMap;
 
@@ -32,7 +32,18 @@ fn any_verb() {
     assert_eq!(tree("attach the leg to the top"), "(ATTACH leg top to)");
     assert_eq!(tree("carry the box"), "(CARRY box)");
     assert_eq!(tree("set the table"), "(SET table)");
-    assert_eq!(tree("frobnicate the widget"), "(FROBNICATE widget)");
+    // A verb is a word of the lexicon, or one the user taught.
+    let e = refusal("frobnicate the widget");
+    assert_eq!(
+        e.problem(),
+        Some(&Problem::UnknownVerb("frobnicate".into()))
+    );
+    let taught = TaughtVerbs(["frobnicate".to_string()].into());
+    let i = parse_instruction("frobnicate the widget then frobnicate the cup", &taught).unwrap();
+    assert_eq!(
+        i.tree.to_string(),
+        "(THEN (FROBNICATE widget) (FROBNICATE cup))"
+    );
     assert_eq!(tree("Please stack the blocks."), "(STACK blocks)");
     assert_eq!(tree("can you stack the blocks please"), "(STACK blocks)");
 }
@@ -258,7 +269,12 @@ fn refusals_name_the_word() {
     );
     assert!(e.to_string().contains("I know no tasks yet"), "{e}");
 
-    let e = refusal("place the cup. place the tea");
+    // Sentences are done in order; a fronted clause cannot end its sentence.
+    assert_eq!(
+        tree("place the cup. place the tea"),
+        "(THEN (PLACE cup) (PLACE tea))"
+    );
+    let e = refusal("while holding the bar. place the cup");
     assert_eq!(e.problem(), Some(&Problem::EarlyStop(".".into())));
 
     let e = refusal("place the c#p");
