@@ -649,6 +649,15 @@ impl Parser<'_> {
             return self.verb_step(w, i);
         }
         if let Some(clause) = self.current {
+            if lexicon::is_robot_word(&w) {
+                return Err(self.err(
+                    i,
+                    Problem::Unexpected {
+                        word: w,
+                        expected: "say what is done first, as in `after you place the sugar`",
+                    },
+                ));
+            }
             return self.object(clause);
         }
         match self.word(i) {
@@ -665,7 +674,23 @@ impl Parser<'_> {
         self.pos = i + 1;
         let mut verb_up = verb.to_uppercase();
         if let Some(n) = self.preposition_at(self.pos) {
-            if self.word(self.pos) != Some("after") {
+            let prep = self.word(self.pos).unwrap_or_default();
+            // A verb that is mostly a noun (`cup`, `table`) takes no preposition straight
+            // after it: `cup on the table` is no instruction.
+            if !(lexicon::is_common_verb(&verb)
+                || self.known.knows_verb(&verb)
+                || lexicon::is_separable_particle(prep))
+            {
+                return Err(self.err(
+                    self.pos,
+                    Problem::Unexpected {
+                        word: prep.to_string(),
+                        expected:
+                            "an object comes after the verb, as in `place the cup on the table`",
+                    },
+                ));
+            }
+            if prep != "after" {
                 for j in self.pos..self.pos + n {
                     verb_up.push('+');
                     verb_up.push_str(&self.word(j).unwrap_or_default().to_uppercase());
@@ -817,7 +842,7 @@ impl Parser<'_> {
                 return self.object(clause);
             }
             let target = self.noun_phrase()?;
-            if self.preposition_at(self.pos).is_some() {
+            if self.place_at(self.pos, clause) {
                 // `… or the plate in the box`: an object with a place of its own.
                 self.pos = i;
                 return self.object(clause);
@@ -830,6 +855,19 @@ impl Parser<'_> {
             place: Some(Placement { target, relation }),
         });
         Ok(())
+    }
+
+    /// Whether a place of `clause` starts at `i`: a preposition, where `after` counts only
+    /// after a verb of motion along a path (elsewhere it states the order).
+    fn place_at(&self, i: usize, clause: usize) -> bool {
+        match self.preposition_at(i) {
+            None => false,
+            Some(1) if self.word(i) == Some("after") => {
+                let verb = self.clauses[clause].verb.to_lowercase();
+                lexicon::is_motion_verb(verb.split('+').next().unwrap_or_default())
+            }
+            Some(_) => true,
+        }
     }
 
     /// A target at the cursor: a noun phrase, `you`/`me`, or a pronoun for one earlier object.
@@ -965,13 +1003,8 @@ impl Parser<'_> {
             let Some(n) = self.preposition_at(i) else {
                 return Ok(());
             };
-            // `after` states the order, except after a verb of motion along a path.
-            if w == "after" && n == 1 {
-                let verb = self.clauses[clause].verb.to_lowercase();
-                let verb = verb.split('+').next().unwrap_or_default();
-                if !lexicon::is_motion_verb(verb) {
-                    return Ok(());
-                }
+            if !self.place_at(i, clause) {
+                return Ok(());
             }
             let relation = (i..i + n)
                 .filter_map(|j| self.word(j))
