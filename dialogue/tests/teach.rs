@@ -235,3 +235,114 @@ async fn the_actor_speaks_in_order_and_answers() {
     );
     assert_eq!(runner.runs().len(), 2);
 }
+
+#[tokio::test]
+async fn everyday_phrasings_in_a_recipe() {
+    let dir = TempDir::new("phrasings");
+    let (library, _) = Library::open(&dir.0).unwrap();
+    let runner = RecordingRunner::new();
+    let mut c = Conversation::new(library, runner.clone());
+    say(&mut c, "make recipe").await;
+    say(&mut c, "tea").await;
+    assert_eq!(
+        say(&mut c, "Please pick up the red cup and put it on the tray.").await,
+        [
+            "Ok, please pick up the red cup and put it on the tray.",
+            "What's the next step?"
+        ]
+    );
+    assert_eq!(
+        say(&mut c, "Place the sugar. Then the tea.").await,
+        ["Ok, place the sugar. Then the tea.", "What's the next step?"]
+    );
+    say(&mut c, "store recipe").await;
+    assert_eq!(
+        c.library().get("tea").map(|t| t.to_string()).as_deref(),
+        Some(
+            "(THEN (THEN (PICK+UP red_cup) (PUT red_cup tray on)) \
+             (THEN (PLACE sugar) (PLACE tea)))"
+        )
+    );
+}
+
+#[tokio::test]
+async fn did_you_mean_asks_back() {
+    let dir = TempDir::new("did-you-mean");
+    let (library, _) = Library::open(&dir.0).unwrap();
+    let runner = RecordingRunner::new();
+    let mut c = Conversation::new(library, runner.clone());
+    say(&mut c, "make recipe").await;
+    say(&mut c, "tea").await;
+    // A list with no joint before its last item.
+    assert_eq!(
+        say(&mut c, "place the cup, the sugar, the tea").await,
+        ["Did you mean: place the cup, then the sugar, then the tea?"]
+    );
+    assert_eq!(
+        say(&mut c, "yes").await,
+        [
+            "Ok, place the cup, then the sugar, then the tea.",
+            "What's the next step?"
+        ]
+    );
+    // A misspelt verb; "no" asks to repeat and keeps nothing.
+    assert_eq!(
+        say(&mut c, "plcae the lid").await,
+        ["Did you mean: place the lid?"]
+    );
+    assert_eq!(
+        say(&mut c, "no").await,
+        ["Ok. Please repeat the instruction."]
+    );
+    // Anything else than yes or no is heard as itself.
+    say(&mut c, "plcae the lid").await;
+    assert_eq!(
+        say(&mut c, "put the lid on the pot").await,
+        ["Ok, put the lid on the pot.", "What's the next step?"]
+    );
+    let runs: Vec<String> = runner.runs().iter().map(|t| t.to_string()).collect();
+    assert_eq!(
+        runs,
+        [
+            "(THEN (PLACE cup) (PLACE sugar) (PLACE tea))",
+            "(PUT lid pot on)"
+        ]
+    );
+}
+
+#[tokio::test]
+async fn a_taught_verb_is_kept_in_the_library() {
+    let dir = TempDir::new("verbs");
+    let (library, _) = Library::open(&dir.0).unwrap();
+    let mut c = Conversation::new(library, RecordingRunner::new());
+    let sorry = say(&mut c, "frobnicate the widget").await;
+    assert!(
+        sorry[0].contains("`frobnicate` is not a verb I know"),
+        "{sorry:?}"
+    );
+    assert!(
+        sorry[0].ends_with("say \"teach the verb frobnicate\"."),
+        "{sorry:?}"
+    );
+    assert_eq!(
+        say(&mut c, "teach the verb frobnicate").await,
+        ["Ok, `frobnicate` is a verb now."]
+    );
+    assert_eq!(
+        say(&mut c, "place is a verb").await,
+        ["I know the verb `place` already."]
+    );
+    assert_eq!(
+        say(&mut c, "frobnicate the widget").await,
+        ["Ok, frobnicate the widget."]
+    );
+    let bad = say(&mut c, "teach the verb the").await;
+    assert!(bad[0].starts_with("Sorry, `the` cannot be taught"), "{bad:?}");
+    // Opened again, the library still knows it.
+    let (again, problems) = Library::open(&dir.0).unwrap();
+    assert!(problems.is_empty(), "{problems:?}");
+    assert_eq!(again.taught_verbs().collect::<Vec<_>>(), ["frobnicate"]);
+    assert!(again.is_empty(), "the verbs file is no task");
+    let i = grove_dialogue::parse_instruction("frobnicate the cup", &again).unwrap();
+    assert_eq!(i.tree.to_string(), "(FROBNICATE cup)");
+}
