@@ -27,12 +27,34 @@ const SENTENCES: &[&str] = &[
     "place the pink bar on the green leg or hold the blue leg",
 ];
 
+/// Everyday phrasings (issue 17): pronouns, order words, fillers, sentences, alternatives.
+const EVERYDAY: &[&str] = &[
+    "pick up the red cup and put it on the tray",
+    "place the cup then the sugar, and finally the tea",
+    "first place the cup, then the sugar",
+    "place the cup after you place the sugar",
+    "Place the cup. Then place the sugar.",
+    "could you please put the cup in the sink or the dishwasher",
+    "while holding the yellow bar, place the pink bar on the green leg",
+    "before placing the lid, put the pot on the stove",
+    "pick up the cup and the plate and put them on the tray",
+    "quickly the cup",
+];
+
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("parse");
     group.throughput(Throughput::Elements(SENTENCES.len() as u64));
     group.bench_function("dissertation_sentences", |b| {
         b.iter(|| {
             for s in SENTENCES {
+                let _ = black_box(parse(black_box(s)));
+            }
+        })
+    });
+    group.throughput(Throughput::Elements(EVERYDAY.len() as u64));
+    group.bench_function("everyday_sentences", |b| {
+        b.iter(|| {
+            for s in EVERYDAY {
                 let _ = black_box(parse(black_box(s)));
             }
         })

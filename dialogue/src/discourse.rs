@@ -99,6 +99,21 @@ fn at_step_start(out: &[Token]) -> bool {
     }
 }
 
+/// Moves token `i` out of `toks` (leaving an empty comma, which is never read again: the
+/// pass only looks ahead).
+fn take(toks: &mut [Token], i: usize) -> Token {
+    let empty = Token {
+        kind: Kind::Comma,
+        word: String::new(),
+        place: crate::error::Place {
+            word: 0,
+            column: 0,
+            text: String::new(),
+        },
+    };
+    std::mem::replace(&mut toks[i], empty)
+}
+
 /// A word token with the text and place of `like`.
 fn word_as(like: &Token, word: &str) -> Token {
     Token {
@@ -109,7 +124,7 @@ fn word_as(like: &Token, word: &str) -> Token {
 }
 
 /// Drops fillers and turns sequencing words into conjunctions (see the module docs).
-pub(crate) fn normalise(toks: Vec<Token>) -> Vec<Token> {
+pub(crate) fn normalise(mut toks: Vec<Token>) -> Vec<Token> {
     let mut out: Vec<Token> = Vec::with_capacity(toks.len());
     let mut i = 0;
     while i < toks.len() {
@@ -120,14 +135,14 @@ pub(crate) fn normalise(toks: Vec<Token>) -> Vec<Token> {
                 out.pop();
             }
             if out.last().is_some_and(|l| l.kind != Kind::Stop) {
-                out.push(t.clone());
+                out.push(take(&mut toks, i));
             }
             i += 1;
             continue;
         }
         if t.kind == Kind::Comma {
             if out.last().is_some_and(|l| l.kind == Kind::Word) {
-                out.push(t.clone());
+                out.push(take(&mut toks, i));
             }
             i += 1;
             continue;
@@ -168,7 +183,7 @@ pub(crate) fn normalise(toks: Vec<Token>) -> Vec<Token> {
             i += matching(&toks, i, CLOSINGS).unwrap_or(1);
             continue;
         }
-        out.push(t.clone());
+        out.push(take(&mut toks, i));
         i += 1;
     }
     while out

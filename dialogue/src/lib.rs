@@ -7,8 +7,14 @@
 //! * [`parse`] / [`parse_instruction`] — one instruction to a [`Tree`](grove_framework::Tree):
 //!   `"Place the pink bar on the green leg while holding the yellow bar"` →
 //!   `(WHILE (PLACE pink_bar green_leg on) (HOLD yellow_bar))`. The grammar is in
-//!   [`grammar`]; its word lists in [`lexicon`]. Our own deterministic code: no external
-//!   grammar engine, no panics, located errors ([`InstructionError`]).
+//!   [`grammar`]; its word lists in [`lexicon`]; its verbs in [`verbs`] (over 2,000 English
+//!   action verbs from WordNet 3.0, kept as data, plus the verbs the user taught). People's
+//!   phrasings are read too: `pick up the red cup and put it on the tray`, `first place the
+//!   cup, then the sugar`, `place the cup after the sugar`, `Place the cup. Then place the
+//!   sugar.`, `put the cup in the sink or the dishwasher`, `while holding the bar, place …`.
+//!   A word is a verb only if the lexicon knows it, so a sentence is parsed right or refused,
+//!   never made into a wrong tree. Our own deterministic code: no external grammar engine, no
+//!   panics, located errors ([`InstructionError`]).
 //! * [`Conversation`] — the teaching dialogue of tables 4.1 and 4.2 as a state machine, and
 //!   [`DialogueManager`] — the same as a ractor actor, one message enum ([`DialogueMsg`]).
 //!   It carries tasks out through a [`TaskRunner`], which the runtime provides.

@@ -37,13 +37,18 @@ pub(crate) fn tokenize(src: &str) -> Result<Vec<Token>, InstructionError> {
     let mut column = 0;
     let flush = |word: &mut Option<(String, usize)>, out: &mut Vec<Token>| {
         if let Some((text, column)) = word.take() {
+            let trimmed = text.trim_matches(|c| matches!(c, '_' | '-' | '\'' | '’'));
+            let lower = if trimmed.contains('’') {
+                trimmed.replace('’', "'").to_lowercase()
+            } else {
+                trimmed.to_lowercase()
+            };
             let place = Place {
                 word: out.len() + 1,
                 column,
-                text: text.clone(),
+                text,
             };
-            let trimmed = text.trim_matches(|c| matches!(c, '_' | '-' | '\'' | '’'));
-            if trimmed.is_empty() {
+            if lower.is_empty() {
                 return Err(InstructionError::At {
                     at: place,
                     problem: Problem::BadCharacter,
@@ -51,7 +56,7 @@ pub(crate) fn tokenize(src: &str) -> Result<Vec<Token>, InstructionError> {
             }
             out.push(Token {
                 kind: Kind::Word,
-                word: trimmed.replace('’', "'").to_lowercase(),
+                word: lower,
                 place,
             });
         }

@@ -323,7 +323,8 @@ fn instruction(seed: u64) -> (Tree, String) {
         // One sentence, joined with order words.
         let mut text = String::new();
         if d.chance(20) {
-            text.push_str(*d.pick(&["please ", "could you ", "first "]));
+            let filler: &&str = d.pick(&["please ", "could you ", "first "]);
+            text.push_str(filler);
         }
         for (n, g) in groups.iter().enumerate() {
             if n > 0 {
@@ -348,7 +349,8 @@ fn instruction(seed: u64) -> (Tree, String) {
                             ", next ",
                         ]
                     };
-                text.push_str(*d.pick(joints));
+                let joint: &&str = d.pick(joints);
+                text.push_str(joint);
             }
             text.push_str(&g.said);
         }

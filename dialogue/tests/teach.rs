@@ -253,7 +253,10 @@ async fn everyday_phrasings_in_a_recipe() {
     );
     assert_eq!(
         say(&mut c, "Place the sugar. Then the tea.").await,
-        ["Ok, place the sugar. Then the tea.", "What's the next step?"]
+        [
+            "Ok, place the sugar. Then the tea.",
+            "What's the next step?"
+        ]
     );
     say(&mut c, "store recipe").await;
     assert_eq!(
@@ -337,7 +340,10 @@ async fn a_taught_verb_is_kept_in_the_library() {
         ["Ok, frobnicate the widget."]
     );
     let bad = say(&mut c, "teach the verb the").await;
-    assert!(bad[0].starts_with("Sorry, `the` cannot be taught"), "{bad:?}");
+    assert!(
+        bad[0].starts_with("Sorry, `the` cannot be taught"),
+        "{bad:?}"
+    );
     // Opened again, the library still knows it.
     let (again, problems) = Library::open(&dir.0).unwrap();
     assert!(problems.is_empty(), "{problems:?}");
