@@ -22,7 +22,7 @@
 use super::context::AgentSlot;
 use super::protocol::{AgentIx, AgentMsg, PeerEnvelope};
 use super::transport::{Frame, Inbox, PeerTransport};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::{Arc, Mutex, MutexGuard, Weak};
 use std::time::Duration;
 use tokio::sync::Notify;
@@ -47,8 +47,8 @@ struct InLink {
 #[derive(Default)]
 struct Links {
     live: BTreeSet<AgentIx>,
-    out: HashMap<AgentIx, OutLink>,
-    inn: HashMap<AgentIx, InLink>,
+    out: BTreeMap<AgentIx, OutLink>,
+    inn: BTreeMap<AgentIx, InLink>,
     stopped: bool,
 }
 
