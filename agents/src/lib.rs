@@ -11,6 +11,7 @@ pub mod body;
 pub mod compare;
 pub mod grasp;
 pub mod profile;
+pub mod relations;
 pub mod runner;
 pub mod scenario;
 pub mod shape;
@@ -19,5 +20,7 @@ pub mod world;
 
 pub use body::SimBody;
 pub use runner::SimRunner;
-pub use scenario::{build_world, place_robots, robots_from_arg, sim_team, Scenario, Setup};
+pub use scenario::{
+    build_world, check_task, place_robots, robots_from_arg, sim_team, Scenario, Setup,
+};
 pub use world::{Metric, SharedWorld, World};

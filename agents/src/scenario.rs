@@ -15,10 +15,11 @@
 use crate::body::SimBody;
 use crate::grasp::{self, standing_pose};
 use crate::profile::{CapabilityProfile, BUILTIN_PROFILES};
+use crate::relations::{check_relations, RelationError};
 use crate::shape::ObjectShape;
 use crate::world::{generic_profile, Metric, SharedWorld, SimObject, SimRobot, World};
 use grove_framework::runtime::Team;
-use grove_framework::task::{TaskFileError, Tree, TreeSpec, ROBOT_TARGET};
+use grove_framework::task::{self, TaskFileError, Tree, TreeError, TreeSpec, ROBOT_TARGET};
 use grove_nodes::{standard_behaviours, standard_rules, Weights};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -44,7 +45,10 @@ pub const GENERATED_MIN_SCORE: f32 = 40.0;
 
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a scenario: a map with `task` and optionally `robots`, `objects`, `weights`, `seed`, `name`"
+)]
 pub struct Scenario {
     /// A name for reports.
     #[serde(default)]
@@ -67,7 +71,10 @@ pub struct Scenario {
 
 /// One robot of a scenario.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a robot: a map such as {name: r1, profile: pr2, base: [0.0, -0.6, 90]}"
+)]
 pub struct RobotSpec {
     /// Its name; default: the profile's name and position (`pr2-1`) or `robotN`.
     #[serde(default)]
@@ -81,8 +88,7 @@ pub struct RobotSpec {
 }
 
 /// A profile by built-in name, or written out.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug)]
 pub enum ProfileSpec {
     /// `pr2`, `baxter`.
     Named(String),
@@ -90,9 +96,39 @@ pub enum ProfileSpec {
     Inline(CapabilityProfile),
 }
 
+impl<'de> Deserialize<'de> for ProfileSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<ProfileSpec, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = ProfileSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(
+                    f,
+                    "a built-in profile name ({}) or a whole profile map",
+                    BUILTIN_PROFILES.join(", ")
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<ProfileSpec, E> {
+                Ok(ProfileSpec::Named(v.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<ProfileSpec, A::Error> {
+                let d = serde::de::value::MapAccessDeserializer::new(map);
+                CapabilityProfile::deserialize(d).map(ProfileSpec::Inline)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// One object of a scenario.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an object: a map such as {name: cup, shape: {ball: {radius: 0.03}}, at: [0.1, 0.0]}"
+)]
 pub struct ObjectSpec {
     /// Its name, as the leaves name it.
     pub name: String,
@@ -107,7 +143,10 @@ pub struct ObjectSpec {
 
 /// Equation 7.1's weights in a scenario file.
 #[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "weights: a map {distance: 1.0, grasp: 1.0}"
+)]
 pub struct WeightsSpec {
     /// w_d.
     pub distance: f64,
@@ -153,6 +192,29 @@ pub enum ScenarioError {
         /// What is wrong.
         message: String,
     },
+    /// A number that cannot be used (not finite, or out of its range).
+    #[error("{field}: {problem}")]
+    Number {
+        /// Which field of what (`robot 1 (pr2-1), base`).
+        field: String,
+        /// What is wrong, with the value.
+        problem: String,
+    },
+    /// Something wrong in a scenario file, naming the file (said in this message, so not a
+    /// `source`).
+    #[error("{file}: {error}")]
+    InFile {
+        /// The file.
+        file: String,
+        /// What is wrong in it.
+        error: Box<ScenarioError>,
+    },
+    /// The task tree cannot be run (said in this message, so not a `source`).
+    #[error("in the task, {0}")]
+    Tree(TreeError),
+    /// A leaf of the task names a relation the world does not know.
+    #[error("in the task, {0}")]
+    Relation(RelationError),
     /// An object that cannot be used.
     #[error("object `{object}`: {message}")]
     Object {
@@ -176,10 +238,56 @@ impl Scenario {
 
     /// Reads a scenario's text; `origin` names it in errors.
     pub fn from_text(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        grove_framework::task::from_json_or_yaml(text).map_err(|message| ScenarioError::Format {
-            file: origin.to_string(),
-            message,
-        })
+        let scenario: Scenario =
+            grove_framework::task::from_json_or_yaml(text).map_err(|message| {
+                ScenarioError::Format {
+                    file: origin.to_string(),
+                    message,
+                }
+            })?;
+        scenario.check_numbers().map_err(|e| e.in_file(origin))?;
+        Ok(scenario)
+    }
+
+    /// Checks every number the file gives: poses and goals finite, weights finite and not
+    /// negative. Each refusal names the field.
+    pub fn check_numbers(&self) -> Result<(), ScenarioError> {
+        let finite = |field: String, values: &[f32]| {
+            if values.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(ScenarioError::Number {
+                    field,
+                    problem: format!("must be finite numbers, got {values:?}"),
+                })
+            }
+        };
+        for (i, robot) in self.robots.iter().enumerate() {
+            if let Some(base) = &robot.base {
+                let who = robot.name.as_deref().map_or(String::new(), |n| {
+                    format!(" ({})", grove_framework::task::limits::shorten(n))
+                });
+                finite(format!("robot {}{who}, `base`", i + 1), base)?;
+            }
+        }
+        for object in &self.objects {
+            let name = grove_framework::task::limits::quote(&object.name);
+            finite(format!("object {name}, `at`"), &object.at)?;
+            if let Some(goal) = &object.goal {
+                finite(format!("object {name}, `goal`"), goal)?;
+            }
+        }
+        if let Some(w) = &self.weights {
+            for (field, value) in [("distance", w.distance), ("grasp", w.grasp)] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(ScenarioError::Number {
+                        field: format!("weights, `{field}`"),
+                        problem: format!("must be a finite number, 0 or more, got {value:?}"),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The scenario's task, checked.
@@ -486,6 +594,36 @@ pub fn sim_team(world: World, weights: Weights) -> (Team, SharedWorld) {
     (team, shared)
 }
 
+impl ScenarioError {
+    /// This error, said to be in `file`.
+    pub fn in_file(self, file: &str) -> ScenarioError {
+        ScenarioError::InFile {
+            file: file.to_string(),
+            error: Box::new(self),
+        }
+    }
+}
+
+impl From<TreeError> for ScenarioError {
+    fn from(e: TreeError) -> ScenarioError {
+        ScenarioError::Tree(e)
+    }
+}
+
+impl From<RelationError> for ScenarioError {
+    fn from(e: RelationError) -> ScenarioError {
+        ScenarioError::Relation(e)
+    }
+}
+
+/// Checks a task before the simulator runs it: the tree passes [`task::check`] (limits, goal
+/// arity, no WHILE acting on what it holds) and every relation is one the world knows.
+pub fn check_task(tree: &Tree) -> Result<(), ScenarioError> {
+    task::check(tree)?;
+    check_relations(tree)?;
+    Ok(())
+}
+
 /// A task ready to run in the simulator: the tree, the world and the weights.
 #[derive(Clone, Debug)]
 pub struct Setup {
@@ -506,6 +644,7 @@ impl Setup {
         seed: u64,
         metric: Metric,
     ) -> Result<Setup, ScenarioError> {
+        check_task(&tree)?;
         let world = build_world(&tree, place_robots(robots)?, &[], seed)?;
         let weights = match metric {
             Metric::Grasp => Weights::default(),
@@ -530,7 +669,9 @@ impl Setup {
         seed: Option<u64>,
         metric: Metric,
     ) -> Result<Setup, ScenarioError> {
+        scenario.check_numbers().map_err(|e| e.in_file(origin))?;
         let tree = scenario.tree(origin)?;
+        check_task(&tree).map_err(|e| e.in_file(origin))?;
         let specs = match robots {
             Some(r) => r,
             None if scenario.robots.is_empty() => robots_from_arg("2")?,

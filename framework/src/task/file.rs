@@ -17,6 +17,7 @@
 //! ```
 
 use super::notation::{check_goal, parse, NotationError};
+use super::read::from_json_or_yaml;
 use super::tree::{Goal, GoalKind, Leaf, Node, Placement, Tree};
 use serde::{Deserialize, Serialize};
 use std::path::Path as FsPath;
@@ -34,7 +35,7 @@ pub struct TaskFile {
 }
 
 /// A tree as written in a file: the notation in one string, or nested maps.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum TreeSpec {
     /// `(THEN (PLACE cup) (PLACE tea))`.
@@ -44,8 +45,8 @@ pub enum TreeSpec {
 }
 
 /// One node written out as a map.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
 pub enum NodeSpec {
     /// A goal node.
     Goal {
@@ -70,6 +71,117 @@ pub enum NodeSpec {
     },
 }
 
+/// What a tree in a file may be, for messages.
+const TREE_FORMS: &str = "a tree in notation, as in \"(THEN (PLACE cup) (PLACE tea))\", or a node \
+                          map such as {kind: THEN, children: [...]} or {verb: PLACE, object: cup}";
+
+/// What a node map may hold, for messages.
+const NODE_FIELDS: &[&str] = &["kind", "children", "verb", "object", "target", "relation"];
+
+impl<'de> Deserialize<'de> for TreeSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<TreeSpec, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = TreeSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(TREE_FORMS)
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<TreeSpec, E> {
+                Ok(TreeSpec::Notation(v.to_string()))
+            }
+            // A learned tree of one object is a bare number: `tree: 5`.
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<TreeSpec, E> {
+                Ok(TreeSpec::Notation(v.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<TreeSpec, A::Error> {
+                NodeVisitor.visit_map(map).map(TreeSpec::Nested)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+impl<'de> Deserialize<'de> for NodeSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<NodeSpec, D::Error> {
+        d.deserialize_map(NodeVisitor)
+    }
+}
+
+/// Reads one node map, naming the field that is wrong; nesting is bounded by the file reader's
+/// depth limit before this recursion starts.
+struct NodeVisitor;
+
+impl<'de> serde::de::Visitor<'de> for NodeVisitor {
+    type Value = NodeSpec;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a node map: {kind: THEN, children: [...]} or {verb: PLACE, object: cup}")
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<NodeSpec, A::Error> {
+        use serde::de::Error;
+        let mut kind: Option<String> = None;
+        let mut children: Option<Vec<NodeSpec>> = None;
+        let mut words: [Option<String>; 4] = Default::default();
+        while let Some(key) = map.next_key::<String>()? {
+            let slot = match key.as_str() {
+                "kind" => &mut kind,
+                "children" => {
+                    if children.is_some() {
+                        return Err(A::Error::duplicate_field("children"));
+                    }
+                    children = Some(map.next_value()?);
+                    continue;
+                }
+                "verb" => &mut words[0],
+                "object" => &mut words[1],
+                "target" => &mut words[2],
+                "relation" => &mut words[3],
+                other => {
+                    return Err(A::Error::custom(format!(
+                        "unknown field `{}` in a node, expected one of {}",
+                        super::limits::shorten(other),
+                        NODE_FIELDS
+                            .iter()
+                            .map(|f| format!("`{f}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )))
+                }
+            };
+            if slot.is_some() {
+                return Err(A::Error::custom(format!("`{key}` is given twice")));
+            }
+            *slot = Some(map.next_value()?);
+        }
+        let [verb, object, target, relation] = words;
+        match (kind, children, object) {
+            (Some(kind), Some(children), None)
+                if verb.is_none() && target.is_none() && relation.is_none() =>
+            {
+                Ok(NodeSpec::Goal { kind, children })
+            }
+            (None, None, Some(object)) => Ok(NodeSpec::Leaf {
+                verb,
+                object,
+                target,
+                relation,
+            }),
+            (Some(_), None, _) => Err(A::Error::custom(
+                "a goal node with `kind` needs `children` too",
+            )),
+            (None, Some(_), _) => Err(A::Error::custom(
+                "a goal node with `children` needs a `kind` too (THEN, AND, OR, WHILE)",
+            )),
+            (None, None, None) => Err(A::Error::custom(
+                "a behaviour node needs an `object` (and usually a `verb`)",
+            )),
+            _ => Err(A::Error::custom(
+                "a node is a goal ({kind, children}) or a behaviour ({verb, object, target, \
+                 relation}), not both",
+            )),
+        }
+    }
+}
+
 /// A task file that could not be read, saying which file and what is wrong in it.
 #[derive(Debug, Error)]
 pub enum TaskFileError {
@@ -90,12 +202,12 @@ pub enum TaskFileError {
         message: String,
     },
     /// The tree inside is malformed.
-    #[error("{file}: in `tree`, {source}")]
+    #[error("{file}: in `tree`, {error}")]
     Notation {
         /// The file.
         file: String,
-        /// What is wrong in the tree.
-        source: NotationError,
+        /// What is wrong in the tree (said in this message, so not a `source`).
+        error: NotationError,
     },
     /// A nested node is malformed.
     #[error("{file}: in `tree` at node {path}: {problem}")]
@@ -142,9 +254,9 @@ impl TaskFile {
     /// The tree this file holds, checked.
     pub fn tree(&self, origin: &str) -> Result<Tree, TaskFileError> {
         match &self.tree {
-            TreeSpec::Notation(text) => parse(text).map_err(|source| TaskFileError::Notation {
+            TreeSpec::Notation(text) => parse(text).map_err(|error| TaskFileError::Notation {
                 file: origin.to_string(),
-                source,
+                error,
             }),
             TreeSpec::Nested(spec) => Ok(Tree::new(spec.to_node(origin, &mut Vec::new())?)),
         }
@@ -225,17 +337,6 @@ impl NodeSpec {
                 }))
             }
         }
-    }
-}
-
-/// Reads JSON (text starting with `{`) or YAML into `T`; the error is the parser's message,
-/// with line and column. Every grove file format (tasks, scenarios, demonstrations) reads
-/// through here.
-pub fn from_json_or_yaml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    if text.trim_start().starts_with('{') {
-        serde_json::from_str(text).map_err(|e| e.to_string())
-    } else {
-        serde_saphyr::from_str(text).map_err(|e| e.to_string())
     }
 }
 

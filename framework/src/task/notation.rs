@@ -8,6 +8,7 @@
 //! otherwise it is a behaviour leaf `(VERB object)` or `(VERB object target relation)`. A bare
 //! word inside a goal node is a leaf of a learned tree (`(THEN 0 (AND 1 2))`).
 
+use super::limits::{quote, shorten, MAX_DEPTH, MAX_NODES};
 use super::tree::{Goal, GoalKind, Leaf, Node, Placement, Tree};
 use std::fmt;
 use thiserror::Error;
@@ -76,38 +77,31 @@ pub fn parse(src: &str) -> Result<Tree, NotationError> {
 }
 
 /// Reads a tree in the notation; `custom_goals` are the head words of user-defined goal kinds.
+///
+/// The reading is iterative (no recursion on the input's depth) and refuses a tree that nests
+/// deeper than [`MAX_DEPTH`] or has more than [`MAX_NODES`] nodes at the token that crosses
+/// the limit, so any input is refused or read in time linear in its length.
 pub fn parse_with(src: &str, custom_goals: &[&str]) -> Result<Tree, NotationError> {
     let tokens = tokenize(src);
     let end = end_of(src);
-    let mut reader = Reader {
-        tokens: &tokens,
-        pos: 0,
-        custom_goals,
-        end,
-    };
-    let root = match reader.tokens.first() {
-        None => return Err(error(end, "the tree is empty".into())),
+    let reader = Reader { custom_goals };
+    match tokens.first() {
+        None => Err(error(end, "the tree is empty".into())),
         // A lone word is a bare leaf: a learned tree of one object prints as `5`.
-        Some((Token::Word(w), _)) if reader.tokens.len() == 1 => {
-            return Ok(Tree::new(Node::Leaf(Leaf::bare(*w))))
-        }
-        Some((Token::Word(w), at)) => {
-            return Err(error(
-                *at,
-                format!("`{w}`: a tree starts with `(`, as in `(THEN (PLACE cup) (PLACE tea))`"),
-            ))
-        }
-        Some(_) => reader.node()?,
-    };
-    if let Some((token, at)) = reader.tokens.get(reader.pos) {
-        let what = match token {
-            Token::Close => "`)` closes nothing: too many closing parentheses".to_string(),
-            Token::Open => "a second tree follows the first: wrap both in a goal node".into(),
-            Token::Word(w) => format!("`{w}` follows the end of the tree"),
-        };
-        return Err(error(*at, what));
+        Some((Token::Word(w), _)) if tokens.len() == 1 => Ok(Tree::new(Node::Leaf(Leaf::bare(*w)))),
+        Some((Token::Word(w), at)) => Err(error(
+            *at,
+            format!(
+                "{}: a tree starts with `(`, as in `(THEN (PLACE cup) (PLACE tea))`",
+                quote(w)
+            ),
+        )),
+        Some((Token::Close, at)) => Err(error(
+            *at,
+            "unexpected `)`: it closes nothing (a tree starts with `(`)".into(),
+        )),
+        Some((Token::Open, _)) => reader.read(&tokens, end),
     }
-    Ok(Tree::new(root))
 }
 
 fn end_of(src: &str) -> At {
@@ -124,11 +118,8 @@ fn error(at: At, problem: String) -> NotationError {
     }
 }
 
-struct Reader<'t, 'a> {
-    tokens: &'t [(Token<'a>, At)],
-    pos: usize,
+struct Reader<'t> {
     custom_goals: &'t [&'t str],
-    end: At,
 }
 
 enum Item<'a> {
@@ -136,57 +127,112 @@ enum Item<'a> {
     List(Node),
 }
 
-impl<'a> Reader<'_, 'a> {
-    fn next(&mut self) -> Option<(Token<'a>, At)> {
-        let t = self.tokens.get(self.pos).cloned();
-        self.pos += 1;
-        t
-    }
+/// A list being read: where it opened, its head word and the items so far.
+struct Open<'a> {
+    open_at: At,
+    head: &'a str,
+    head_at: At,
+    items: Vec<Item<'a>>,
+}
 
-    /// Reads one list; the opening parenthesis is the next token.
-    fn node(&mut self) -> Result<Node, NotationError> {
-        let (_, open_at) = self
-            .next()
-            .ok_or_else(|| error(self.end, "unexpected end".into()))?;
-        let (head, head_at) = match self.next() {
-            Some((Token::Word(w), at)) => (w, at),
-            Some((Token::Close, at)) => return Err(error(at, "`()` is an empty node".into())),
-            Some((Token::Open, at)) => return Err(error(
-                at,
-                "a node must start with its head word (THEN, AND, OR, WHILE or a verb), not `(`"
-                    .into(),
-            )),
-            None => return Err(self.unclosed(open_at)),
-        };
-        let mut items = Vec::new();
-        loop {
-            match self.tokens.get(self.pos) {
-                None => return Err(self.unclosed(open_at)),
-                Some((Token::Close, _)) => {
-                    self.pos += 1;
-                    break;
+impl Reader<'_> {
+    /// Reads the tree that starts at the first token (an opening parenthesis), with an explicit
+    /// stack of open lists instead of recursion.
+    fn read<'a>(&self, tokens: &[(Token<'a>, At)], end: At) -> Result<Tree, NotationError> {
+        let mut stack: Vec<Open<'a>> = Vec::new();
+        let mut nodes = 0usize;
+        let mut pos = 0;
+        while let Some((token, at)) = tokens.get(pos) {
+            pos += 1;
+            match token {
+                Token::Open => {
+                    if stack.len() >= MAX_DEPTH {
+                        return Err(too_deep(*at));
+                    }
+                    let (head, head_at) =
+                        match tokens.get(pos) {
+                            Some((Token::Word(w), wat)) => (*w, *wat),
+                            Some((Token::Close, cat)) => {
+                                return Err(error(*cat, "`()` is an empty node".into()))
+                            }
+                            Some((Token::Open, oat)) => return Err(error(
+                                *oat,
+                                "a node must start with its head word (THEN, AND, OR, WHILE or a \
+                             verb), not `(`"
+                                    .into(),
+                            )),
+                            None => return Err(unclosed(end, *at)),
+                        };
+                    pos += 1;
+                    stack.push(Open {
+                        open_at: *at,
+                        head,
+                        head_at,
+                        items: Vec::new(),
+                    });
                 }
-                Some((Token::Open, _)) => {
-                    let child = self.node()?;
-                    items.push(Item::List(child));
-                }
-                Some((Token::Word(w), at)) => {
-                    items.push(Item::Word(w, *at));
-                    self.pos += 1;
+                Token::Word(w) => match stack.last_mut() {
+                    Some(open) => open.items.push(Item::Word(w, *at)),
+                    None => {
+                        return Err(error(
+                            *at,
+                            format!("{} follows the end of the tree", quote(w)),
+                        ))
+                    }
+                },
+                Token::Close => {
+                    let Some(open) = stack.pop() else {
+                        return Err(error(
+                            *at,
+                            "`)` closes nothing: too many closing parentheses".into(),
+                        ));
+                    };
+                    nodes += 1 + open
+                        .items
+                        .iter()
+                        .filter(|i| matches!(i, Item::Word(..)))
+                        .count();
+                    if nodes > MAX_NODES {
+                        return Err(error(
+                            *at,
+                            format!(
+                                "the tree has more than {MAX_NODES} nodes, the limit \
+                                 (see Limits in the README)"
+                            ),
+                        ));
+                    }
+                    let level = stack.len() + 1;
+                    let node = self.build(open.head, open.head_at, open.items)?;
+                    // A bare word in a goal node is a leaf one level below it.
+                    if level >= MAX_DEPTH && node.children().iter().any(|c| c.as_leaf().is_some()) {
+                        return Err(too_deep(open.head_at));
+                    }
+                    match stack.last_mut() {
+                        Some(parent) => parent.items.push(Item::List(node)),
+                        None => {
+                            if let Some((token, at)) = tokens.get(pos) {
+                                let what = match token {
+                                    Token::Close => {
+                                        "`)` closes nothing: too many closing parentheses"
+                                            .to_string()
+                                    }
+                                    Token::Open => "a second tree follows the first: wrap both \
+                                                    in a goal node"
+                                        .into(),
+                                    Token::Word(w) => {
+                                        format!("{} follows the end of the tree", quote(w))
+                                    }
+                                };
+                                return Err(error(*at, what));
+                            }
+                            return Ok(Tree::new(node));
+                        }
+                    }
                 }
             }
         }
-        self.build(head, head_at, items)
-    }
-
-    fn unclosed(&self, open_at: At) -> NotationError {
-        error(
-            self.end,
-            format!(
-                "the `(` at line {}, column {} is never closed",
-                open_at.line, open_at.column
-            ),
-        )
+        let open_at = stack.last().map_or(end, |o| o.open_at);
+        Err(unclosed(end, open_at))
     }
 
     fn build(&self, head: &str, head_at: At, items: Vec<Item<'_>>) -> Result<Node, NotationError> {
@@ -219,21 +265,49 @@ impl<'a> Reader<'_, 'a> {
             }
             [] => Err(error(
                 head_at,
-                format!("`({head})` names no object: a behaviour is `({head} object)`"),
+                format!(
+                    "`({})` names no object: a behaviour is `({} object)`",
+                    shorten(head),
+                    shorten(head)
+                ),
             )),
             [_, (extra, at)] => Err(error(
                 *at,
                 format!(
-                    "`{extra}`: a behaviour takes an object, or an object, a target and a relation \
-                     (`({head} object target relation)`), not two words"
+                    "{}: a behaviour takes an object, or an object, a target and a relation \
+                     (`({} object target relation)`), not two words",
+                    quote(extra),
+                    shorten(head)
                 ),
             )),
             [_, _, _, (extra, at), ..] => Err(error(
                 *at,
-                format!("`{extra}`: a behaviour takes at most three words after its verb"),
+                format!(
+                    "{}: a behaviour takes at most three words after its verb",
+                    quote(extra)
+                ),
             )),
         }
     }
+}
+
+fn too_deep(at: At) -> NotationError {
+    error(
+        at,
+        format!(
+            "the tree nests deeper than {MAX_DEPTH} levels, the limit (see Limits in the README)"
+        ),
+    )
+}
+
+fn unclosed(end: At, open_at: At) -> NotationError {
+    error(
+        end,
+        format!(
+            "the `(` at line {}, column {} is never closed",
+            open_at.line, open_at.column
+        ),
+    )
 }
 
 /// Checks a goal node's arity: THEN, AND, OR take two or more children; WHILE takes exactly
@@ -242,7 +316,7 @@ pub fn check_goal(kind: &GoalKind, children: &[Node]) -> Result<(), String> {
     match kind {
         GoalKind::Then | GoalKind::And | GoalKind::Or if children.len() < 2 => Err(format!(
             "{} needs two or more children, it has {}",
-            kind.head(),
+            shorten(kind.head()),
             children.len()
         )),
         GoalKind::While => {
@@ -261,7 +335,7 @@ pub fn check_goal(kind: &GoalKind, children: &[Node]) -> Result<(), String> {
             }
             Ok(())
         }
-        _ if children.is_empty() => Err(format!("{} has no children", kind.head())),
+        _ if children.is_empty() => Err(format!("{} has no children", shorten(kind.head()))),
         _ => Ok(()),
     }
 }
