@@ -18,10 +18,12 @@ use std::time::{Duration, Instant};
 #[derive(clap::Args)]
 pub struct Args {
     /// Leaves of the flat AND.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=100_000))]
     leaves: usize,
     /// Team sizes to try, comma-separated.
-    #[arg(long, default_value = "1,4,10", value_delimiter = ',')]
+    #[arg(long, default_value = "1,4,10", value_delimiter = ',',
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
     agents: Vec<usize>,
     /// Run one configuration in this process (`flat:10`, `nested:4`) and print its line.
     #[arg(long, hide = true)]

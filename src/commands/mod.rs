@@ -27,7 +27,10 @@ pub fn read_tree(arg: &str) -> anyhow::Result<Tree> {
         if arg.trim_start().starts_with('(') {
             "in the tree given on the command line".to_string()
         } else {
-            format!("`{arg}` is no task file, and as a tree in notation")
+            format!(
+                "{} is no task file, and as a tree in notation",
+                task::limits::quote(arg)
+            )
         }
     })
 }

@@ -12,6 +12,9 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Duration;
 
+/// The largest `--max-delay`: a day, in milliseconds (a run gives up after a virtual day).
+pub const MAX_DELAY_MS: u64 = 86_400_000;
+
 /// Arguments of `grove run`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -46,8 +49,9 @@ pub struct Args {
     /// Run on the wall clock instead of virtual time.
     #[arg(long)]
     pub realtime: bool,
-    /// Delay each peer message by a seeded random time up to this many milliseconds.
-    #[arg(long, value_name = "MS")]
+    /// Delay each peer message by a seeded random time up to this many milliseconds (at most
+    /// a day, 86400000: a run gives up after a virtual day).
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(0..=MAX_DELAY_MS))]
     pub max_delay: Option<u64>,
 }
 
