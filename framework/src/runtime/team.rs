@@ -82,6 +82,9 @@ pub enum RunError {
     /// An actor could not be spawned.
     #[error("could not start the team: {0}")]
     Spawn(String),
+    /// The tree breaks a limit or a rule of its own (see [`crate::task::check`]).
+    #[error(transparent)]
+    Tree(#[from] crate::task::TreeError),
     /// A fault schedule names an agent the team does not have.
     #[error("no agent of the team is named `{0}`")]
     UnknownAgent(String),
@@ -232,6 +235,8 @@ impl Team {
     /// has a rule, every leaf has an agent able to do it, every WHILE has a holder and a
     /// teammate.
     pub fn check(&self, tree: &Tree) -> Result<(), RunError> {
+        // First, before anything walks the tree: its size and depth are bounded.
+        crate::task::check(tree)?;
         if self.members.is_empty() {
             return Err(RunError::NoAgents);
         }
