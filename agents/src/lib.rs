@@ -4,12 +4,14 @@
 //! only), each robot's [`body`] (the framework's `Body` interface), capability [`profile`]s,
 //! geometric [`grasp`] scoring, [`scenario`]s that put a task, a team and a table together, and
 //! [`trials`] that run one task many times and count the order objects were grabbed in, and
-//! the [`compare`]ison of allocation metrics of the dissertation's section 7.2.
+//! the [`compare`]ison of allocation metrics of the dissertation's section 7.2, and [`intent`]
+//! recognition of which object a person's hand is going for (section 6.1.2).
 #![warn(missing_docs)]
 
 pub mod body;
 pub mod compare;
 pub mod grasp;
+pub mod intent;
 pub mod profile;
 pub mod runner;
 pub mod scenario;

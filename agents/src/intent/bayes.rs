@@ -1,0 +1,275 @@
+//! Bayesian goal inference over reaching motions.
+//!
+//! People reach for an object along a nearly straight path with a bell-shaped speed (the
+//! minimum-jerk model, Flash and Hogan 1985); goal inference inverts such a model of
+//! goal-directed motion into a posterior over the goals (Baker, Saxe and Tenenbaum 2009;
+//! Dragan and Srinivasa 2013). Here, for each object `g` still open, with the reach begun at
+//! `h₀` and the hand now at `h`:
+//!
+//! - `a` is how far the hand has come along the line from `h₀` to `g`, and `e` how far it is
+//!   off that line (moving away from `g` counts as being off by the whole way moved; going
+//!   past `g` adds the overshoot);
+//! - the lateral offset is Gaussian around the line, with a spread that grows as the hand
+//!   travels (paths bow out in the middle): `σ(a) = σ₀ + k·a`;
+//! - `P(h | g) ∝ σ⁻² exp(−e² / 2σ²)` (two lateral dimensions), and the posterior is
+//!   `P(g | h) ∝ P(g) P(h | g)` with a uniform prior.
+//!
+//! The path so far enters through its latest point only: consecutive points of a smooth path
+//! are not independent, and multiplying their likelihoods would overstate the evidence. The
+//! recogniser decides for the most probable object once the hand has moved at least
+//! [`BayesConfig::min_travel`] (the minimum evidence) and that object's posterior has stayed
+//! at or above [`BayesConfig::threshold`] for [`BayesConfig::hold`] frames in a row.
+
+use super::{HandSample, IntentRecognizer, Method, ObjectStatus, ReachState, Target};
+use nalgebra::Vector3;
+
+/// The settings of the Bayesian method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BayesConfig {
+    /// The spread of the hand around the straight line at the start of a reach (metres):
+    /// tracker noise and the first wobble.
+    pub sigma0: f64,
+    /// How much the spread grows per metre travelled along the line.
+    pub sigma_growth: f64,
+    /// The posterior an object needs to be decided on.
+    pub threshold: f64,
+    /// The least distance (metres) the hand must have moved from where the reach began.
+    pub min_travel: f64,
+    /// For how many consecutive frames the posterior must stay above the threshold.
+    pub hold: u32,
+}
+
+impl Default for BayesConfig {
+    /// σ₀ = 1 cm, growing by 6 cm per metre; decide at 0.95 after 3 cm of travel and 3
+    /// frames (0.1 s at 30 Hz).
+    fn default() -> BayesConfig {
+        BayesConfig {
+            sigma0: 0.01,
+            sigma_growth: 0.06,
+            threshold: 0.95,
+            min_travel: 0.03,
+            hold: 3,
+        }
+    }
+}
+
+/// The Bayesian recogniser.
+#[derive(Clone, Debug)]
+pub struct BayesRecognizer {
+    config: BayesConfig,
+    state: ReachState,
+    posterior: Vec<f64>,
+    /// The leading object and for how many frames it has been above the threshold.
+    streak: Option<(usize, u32)>,
+    log_likelihood: Vec<f64>,
+}
+
+impl BayesRecognizer {
+    /// A recogniser choosing among `targets`.
+    pub fn new(targets: Vec<Target>, config: BayesConfig) -> BayesRecognizer {
+        let n = targets.len();
+        let mut r = BayesRecognizer {
+            config,
+            state: ReachState::new(targets),
+            posterior: vec![0.0; n],
+            streak: None,
+            log_likelihood: vec![0.0; n],
+        };
+        r.uniform();
+        r
+    }
+
+    /// The posterior over the objects after the latest sample (0 for objects done).
+    pub fn posterior(&self) -> &[f64] {
+        &self.posterior
+    }
+
+    fn uniform(&mut self) {
+        let open = self.state.open().count().max(1) as f64;
+        for i in 0..self.posterior.len() {
+            self.posterior[i] = if self.state.done[i] { 0.0 } else { 1.0 / open };
+        }
+        self.streak = None;
+    }
+
+    /// `ln P(h | g)` up to a constant shared by all goals.
+    pub fn log_likelihood(
+        config: &BayesConfig,
+        origin: &Vector3<f64>,
+        goal: &Vector3<f64>,
+        hand: &Vector3<f64>,
+    ) -> f64 {
+        let moved = hand - origin;
+        let line = goal - origin;
+        let length = line.norm();
+        let (along, off2) = match line.try_normalize(1e-12) {
+            None => (0.0, moved.norm_squared()),
+            Some(u) => {
+                let a = moved.dot(&u);
+                if a < 0.0 {
+                    (0.0, moved.norm_squared())
+                } else {
+                    let lateral = (moved - u * a).norm_squared();
+                    let over = (a - length).max(0.0);
+                    (a.min(length), lateral + over * over)
+                }
+            }
+        };
+        let sigma = config.sigma0 + config.sigma_growth * along;
+        -off2 / (2.0 * sigma * sigma) - 2.0 * sigma.ln()
+    }
+
+    fn update(&mut self, hand: &Vector3<f64>) {
+        let Some(origin) = self.state.origin else {
+            return;
+        };
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..self.state.targets.len() {
+            self.log_likelihood[i] = if self.state.done[i] {
+                f64::NEG_INFINITY
+            } else {
+                Self::log_likelihood(&self.config, &origin, &self.state.targets[i].position, hand)
+            };
+            best = best.max(self.log_likelihood[i]);
+        }
+        if !best.is_finite() {
+            return;
+        }
+        let mut total = 0.0;
+        for (p, l) in self.posterior.iter_mut().zip(&self.log_likelihood) {
+            *p = (l - best).exp();
+            total += *p;
+        }
+        self.posterior.iter_mut().for_each(|p| *p /= total);
+        let travelled = (hand - origin).norm();
+        let leader = (0..self.posterior.len())
+            .filter(|&i| !self.state.done[i])
+            .max_by(|&a, &b| self.posterior[a].total_cmp(&self.posterior[b]));
+        self.streak = match leader {
+            Some(i)
+                if self.posterior[i] >= self.config.threshold
+                    && travelled >= self.config.min_travel =>
+            {
+                match self.streak {
+                    Some((j, n)) if j == i => Some((i, n + 1)),
+                    _ => Some((i, 1)),
+                }
+            }
+            _ => None,
+        };
+        if self.state.started.is_none() {
+            if let Some((i, n)) = self.streak {
+                if n >= self.config.hold {
+                    self.state.started = Some(i);
+                }
+            }
+        }
+    }
+}
+
+impl IntentRecognizer for BayesRecognizer {
+    fn method(&self) -> Method {
+        Method::Bayes
+    }
+
+    fn targets(&self) -> &[Target] {
+        &self.state.targets
+    }
+
+    fn observe(&mut self, sample: &HandSample) -> Option<usize> {
+        if self.state.origin.is_none() {
+            self.state.origin = Some(sample.hand);
+            self.uniform();
+        } else {
+            self.update(&sample.hand);
+        }
+        self.state.started
+    }
+
+    fn started(&self) -> Option<usize> {
+        self.state.started
+    }
+
+    fn status(&self) -> Vec<ObjectStatus> {
+        (0..self.state.targets.len())
+            .map(|i| ObjectStatus {
+                chance: self.posterior[i],
+                started: self.state.started == Some(i),
+                done: self.state.done[i],
+            })
+            .collect()
+    }
+
+    fn mark_done(&mut self, object: usize) {
+        self.state.mark_done(object);
+        self.uniform();
+    }
+
+    fn restart(&mut self) {
+        self.state.restart();
+        self.uniform();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config() -> BayesConfig {
+        BayesConfig {
+            sigma0: 0.01,
+            sigma_growth: 0.0,
+            threshold: 0.8,
+            min_travel: 0.05,
+            hold: 2,
+        }
+    }
+
+    #[test]
+    fn likelihood_hand_worked() {
+        let c = config();
+        let o = Vector3::zeros();
+        let g = Vector3::new(0.0, 0.4, 0.0);
+        // On the line: e = 0, ln P = −2 ln 0.01.
+        let on = BayesRecognizer::log_likelihood(&c, &o, &g, &Vector3::new(0.0, 0.1, 0.0));
+        assert!((on + 2.0 * 0.01f64.ln()).abs() < 1e-9);
+        // 2 cm off the line: −0.0004 / 0.0002 = −2 below.
+        let off = BayesRecognizer::log_likelihood(&c, &o, &g, &Vector3::new(0.02, 0.1, 0.0));
+        assert!((on - off - 2.0).abs() < 1e-9);
+        // 3 cm backwards: off by the whole 3 cm, −4.5 below.
+        let back = BayesRecognizer::log_likelihood(&c, &o, &g, &Vector3::new(0.0, -0.03, 0.0));
+        assert!((on - back - 4.5).abs() < 1e-9);
+        // 1 cm past the goal: the overshoot counts, −0.5 below.
+        let past = BayesRecognizer::log_likelihood(&c, &o, &g, &Vector3::new(0.0, 0.41, 0.0));
+        assert!((on - past - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn posterior_and_decision_with_minimum_evidence_and_hold() {
+        let targets = vec![
+            Target::new("left", Vector3::new(-0.1, 0.4, 0.0)),
+            Target::new("right", Vector3::new(0.1, 0.4, 0.0)),
+        ];
+        let mut r = BayesRecognizer::new(targets, config());
+        assert_eq!(r.posterior(), &[0.5, 0.5]);
+        r.observe(&HandSample::new(0.0, 0.0, 0.0, 0.0));
+        // Straight ahead: both lines equally far, no decision.
+        r.observe(&HandSample::new(0.1, 0.0, 0.1, 0.0));
+        assert!((r.posterior()[0] - 0.5).abs() < 1e-12);
+        // 4 cm along the right line, 28.07° off the left one (sin² = 0.221453): 1.88 cm
+        // off it, e²/2σ² = 1.7716, posterior 0.8547 ≥ 0.8 — but under the 5 cm of travel.
+        let along = Vector3::new(0.1, 0.4, 0.0).normalize() * 0.04;
+        assert_eq!(r.observe(&HandSample::new(0.2, along.x, along.y, 0.0)), None);
+        let sin2 = (0.5f64 / 1.0625).powi(2);
+        let want = 1.0 / (1.0 + (-0.0016 * sin2 / 0.0002).exp());
+        assert!((r.posterior()[1] - want).abs() < 1e-9, "{:?}", r.posterior());
+        // 6 cm along it, twice: decided on the second frame.
+        let along = Vector3::new(0.1, 0.4, 0.0).normalize() * 0.06;
+        let s = HandSample::new(0.3, along.x, along.y, 0.0);
+        assert_eq!(r.observe(&s), None);
+        assert_eq!(r.observe(&s), Some(1));
+        assert!(r.status()[1].started);
+        r.mark_done(1);
+        assert_eq!(r.posterior(), &[1.0, 0.0]);
+    }
+}
