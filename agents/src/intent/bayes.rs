@@ -9,12 +9,16 @@
 //! - `a` is how far the hand has come along the line from `h₀` to `g`, and `e` how far it is
 //!   off that line (moving away from `g` counts as being off by the whole way moved; going
 //!   past `g` adds the overshoot);
-//! - the lateral offset is Gaussian around the line, with a spread that grows as the hand
-//!   travels (paths bow out in the middle): `σ(a) = σ₀ + k·a`;
+//! - the lateral offset is Gaussian around the line, with a spread that follows how reaching
+//!   paths bow out, most in the middle and not at the ends: `σ(a) = σ₀ + κ·L·sin(π a / L)`,
+//!   `L` the distance from `h₀` to `g`;
 //! - `P(h | g) ∝ σ⁻² exp(−e² / 2σ²)` (two lateral dimensions), and the posterior is
 //!   `P(g | h) ∝ P(g) P(h | g)` with a uniform prior.
 //!
-//! The path so far enters through its latest point only: consecutive points of a smooth path
+//! Tracker noise is damped by averaging: the reach's start `h₀` is the mean of its first
+//! [`BayesConfig::window`] samples, and `h` the mean of the latest `window` samples (a lag
+//! along a straight path moves that mean along the line, hardly across it). The path so far
+//! enters through its latest point only: consecutive points of a smooth path
 //! are not independent, and multiplying their likelihoods would overstate the evidence. The
 //! recogniser decides for the most probable object once the hand has moved at least
 //! [`BayesConfig::min_travel`] (the minimum evidence) and that object's posterior has stayed
@@ -22,6 +26,7 @@
 
 use super::{HandSample, IntentRecognizer, Method, ObjectStatus, ReachState, Target};
 use nalgebra::Vector3;
+use std::collections::VecDeque;
 
 /// The settings of the Bayesian method.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,26 +34,31 @@ pub struct BayesConfig {
     /// The spread of the hand around the straight line at the start of a reach (metres):
     /// tracker noise and the first wobble.
     pub sigma0: f64,
-    /// How much the spread grows per metre travelled along the line.
-    pub sigma_growth: f64,
+    /// How far paths bow out at their middle, as a fraction of the reach's length (κ).
+    pub curvature: f64,
     /// The posterior an object needs to be decided on.
     pub threshold: f64,
     /// The least distance (metres) the hand must have moved from where the reach began.
     pub min_travel: f64,
     /// For how many consecutive frames the posterior must stay above the threshold.
     pub hold: u32,
+    /// How many samples are averaged into the start and into the current position (≥ 1).
+    pub window: usize,
 }
 
 impl Default for BayesConfig {
-    /// σ₀ = 1 cm, growing by 6 cm per metre; decide at 0.95 after 3 cm of travel and 3
-    /// frames (0.1 s at 30 Hz).
+    /// σ₀ = 3 mm, κ = 0.02; decide at 0.85 once the hand has moved 2 cm, on the first frame
+    /// over it, averaging 2 samples. Chosen on synthetic reaches ([`super::evaluate`]): a
+    /// higher threshold, a longer hold or a wider window decided later, and so less often
+    /// right before half of the reach at 10–20 cm.
     fn default() -> BayesConfig {
         BayesConfig {
-            sigma0: 0.01,
-            sigma_growth: 0.06,
-            threshold: 0.95,
-            min_travel: 0.03,
-            hold: 3,
+            sigma0: 0.003,
+            curvature: 0.02,
+            threshold: 0.85,
+            min_travel: 0.02,
+            hold: 1,
+            window: 2,
         }
     }
 }
@@ -62,6 +72,10 @@ pub struct BayesRecognizer {
     /// The leading object and for how many frames it has been above the threshold.
     streak: Option<(usize, u32)>,
     log_likelihood: Vec<f64>,
+    /// The reach's first samples (up to `window`), averaged into its start.
+    first: Vec<Vector3<f64>>,
+    /// The latest samples (up to `window`), averaged into the current position.
+    recent: VecDeque<Vector3<f64>>,
 }
 
 impl BayesRecognizer {
@@ -74,6 +88,8 @@ impl BayesRecognizer {
             posterior: vec![0.0; n],
             streak: None,
             log_likelihood: vec![0.0; n],
+            first: Vec::new(),
+            recent: VecDeque::new(),
         };
         r.uniform();
         r
@@ -115,14 +131,42 @@ impl BayesRecognizer {
                 }
             }
         };
-        let sigma = config.sigma0 + config.sigma_growth * along;
+        let bow = if length > 1e-12 {
+            (std::f64::consts::PI * along / length).sin()
+        } else {
+            0.0
+        };
+        let sigma = config.sigma0 + config.curvature * length * bow;
         -off2 / (2.0 * sigma * sigma) - 2.0 * sigma.ln()
     }
 
-    fn update(&mut self, hand: &Vector3<f64>) {
-        let Some(origin) = self.state.origin else {
+    fn mean<'a>(points: impl ExactSizeIterator<Item = &'a Vector3<f64>>) -> Vector3<f64> {
+        let n = points.len().max(1) as f64;
+        points.fold(Vector3::zeros(), |a, p| a + p) / n
+    }
+
+    /// Takes one sample of the current reach; gives the averaged start and current position
+    /// once the start is known.
+    fn smooth(&mut self, hand: &Vector3<f64>) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let window = self.config.window.max(1);
+        if self.first.len() < window {
+            self.first.push(*hand);
+        }
+        self.recent.push_back(*hand);
+        while self.recent.len() > window {
+            self.recent.pop_front();
+        }
+        if self.first.len() < window {
+            return None;
+        }
+        Some((Self::mean(self.first.iter()), Self::mean(self.recent.iter())))
+    }
+
+    fn update(&mut self, raw: &Vector3<f64>) {
+        let Some((origin, hand)) = self.smooth(raw) else {
             return;
         };
+        let hand = &hand;
         let mut best = f64::NEG_INFINITY;
         for i in 0..self.state.targets.len() {
             self.log_likelihood[i] = if self.state.done[i] {
@@ -179,10 +223,11 @@ impl IntentRecognizer for BayesRecognizer {
     fn observe(&mut self, sample: &HandSample) -> Option<usize> {
         if self.state.origin.is_none() {
             self.state.origin = Some(sample.hand);
+            self.first.clear();
+            self.recent.clear();
             self.uniform();
-        } else {
-            self.update(&sample.hand);
         }
+        self.update(&sample.hand);
         self.state.started
     }
 
@@ -218,10 +263,11 @@ mod tests {
     fn config() -> BayesConfig {
         BayesConfig {
             sigma0: 0.01,
-            sigma_growth: 0.0,
+            curvature: 0.0,
             threshold: 0.8,
             min_travel: 0.05,
             hold: 2,
+            window: 1,
         }
     }
 

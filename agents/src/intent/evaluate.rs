@@ -106,7 +106,14 @@ pub fn trial(config: &EvalConfig, spacing: f64, number: u32) -> Trial {
 /// A method's first decision on a trial: the object and the fraction of the reach's time at
 /// which it came; `None` if it never decided.
 pub fn first_decision(method: Method, trial: &Trial) -> Option<(usize, f64)> {
-    let mut r = method.recognizer(trial.targets.clone());
+    first_decision_of(method.recognizer(trial.targets.clone()), trial)
+}
+
+/// The first decision of a given recogniser (made for `trial.targets`), for trying settings.
+pub fn first_decision_of(
+    mut r: Box<dyn super::IntentRecognizer>,
+    trial: &Trial,
+) -> Option<(usize, f64)> {
     trial.samples.iter().find_map(|s| {
         r.observe(s)
             .map(|i| (i, (s.t - trial.onset) / trial.duration))

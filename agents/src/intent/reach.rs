@@ -92,15 +92,16 @@ pub struct PersonConfig {
 }
 
 impl Default for PersonConfig {
-    /// Reaches of 0.5–1.2 s after 0.1–0.3 s, bending by 4 % of their length (one standard
-    /// deviation per axis), timing uneven by up to 0.3.
+    /// Reaches of 0.5–1.2 s after 0.1–0.3 s, bending by 2 % of their length (one standard
+    /// deviation per axis across the line: 2.5 % on average in all), timing uneven by up to
+    /// 0.3.
     fn default() -> PersonConfig {
         PersonConfig {
             min_duration: 0.5,
             max_duration: 1.2,
             min_onset: 0.1,
             max_onset: 0.3,
-            curvature: 0.04,
+            curvature: 0.02,
             max_warp: 0.3,
         }
     }
