@@ -38,6 +38,8 @@ enum Command {
     Learn(commands::learn::Args),
     /// Run a task many times in random worlds and count the order objects were grabbed in.
     Trials(commands::trials::Args),
+    /// Infer which object a person's hand is going for, from a recorded track.
+    Intent(commands::intent::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),
         Command::Trials(args) => commands::trials::run(args),
+        Command::Intent(args) => commands::intent::run(args),
     };
     match result {
         Ok(code) => code,

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod compare_metrics;
 pub mod demo;
+pub mod intent;
 pub mod learn;
 pub mod parse;
 pub mod run;

@@ -22,7 +22,10 @@
 //! are not independent, and multiplying their likelihoods would overstate the evidence. The
 //! recogniser decides for the most probable object once the hand has moved at least
 //! [`BayesConfig::min_travel`] (the minimum evidence) and that object's posterior has stayed
-//! at or above [`BayesConfig::threshold`] for [`BayesConfig::hold`] frames in a row.
+//! at or above [`BayesConfig::threshold`] for [`BayesConfig::hold`] frames in a row, with the
+//! hand no more than [`BayesConfig::max_offset`] σ off that object's line all the while (the
+//! posterior only compares the objects: it is 1 for the last object left, wherever the hand
+//! goes).
 
 use super::{HandSample, IntentRecognizer, Method, ObjectStatus, ReachState, Target};
 use nalgebra::Vector3;
@@ -44,6 +47,9 @@ pub struct BayesConfig {
     pub hold: u32,
     /// How many samples are averaged into the start and into the current position (≥ 1).
     pub window: usize,
+    /// The decided object must fit: the hand no more than this many σ off its line. The
+    /// posterior only compares objects, and is 1 for the last one left wherever the hand goes.
+    pub max_offset: f64,
 }
 
 impl Default for BayesConfig {
@@ -59,6 +65,7 @@ impl Default for BayesConfig {
             min_travel: 0.02,
             hold: 1,
             window: 2,
+            max_offset: 3.0,
         }
     }
 }
@@ -115,6 +122,17 @@ impl BayesRecognizer {
         goal: &Vector3<f64>,
         hand: &Vector3<f64>,
     ) -> f64 {
+        let (off2, sigma) = Self::offset(config, origin, goal, hand);
+        -off2 / (2.0 * sigma * sigma) - 2.0 * sigma.ln()
+    }
+
+    /// How far the hand is off the line to `goal` (squared, m²), and the spread σ there.
+    pub fn offset(
+        config: &BayesConfig,
+        origin: &Vector3<f64>,
+        goal: &Vector3<f64>,
+        hand: &Vector3<f64>,
+    ) -> (f64, f64) {
         let moved = hand - origin;
         let line = goal - origin;
         let length = line.norm();
@@ -136,8 +154,15 @@ impl BayesRecognizer {
         } else {
             0.0
         };
-        let sigma = config.sigma0 + config.curvature * length * bow;
-        -off2 / (2.0 * sigma * sigma) - 2.0 * sigma.ln()
+        let sigma = (config.sigma0 + config.curvature * length * bow).max(1e-6);
+        (off2, sigma)
+    }
+
+    /// Whether the hand is within [`BayesConfig::max_offset`] σ of the line to `object`.
+    fn fits(&self, object: usize, origin: &Vector3<f64>, hand: &Vector3<f64>) -> bool {
+        let goal = &self.state.targets[object].position;
+        let (off2, sigma) = Self::offset(&self.config, origin, goal, hand);
+        off2.sqrt() <= self.config.max_offset * sigma
     }
 
     fn mean<'a>(points: impl ExactSizeIterator<Item = &'a Vector3<f64>>) -> Vector3<f64> {
@@ -192,7 +217,8 @@ impl BayesRecognizer {
         self.streak = match leader {
             Some(i)
                 if self.posterior[i] >= self.config.threshold
-                    && travelled >= self.config.min_travel =>
+                    && travelled >= self.config.min_travel
+                    && self.fits(i, &origin, hand) =>
             {
                 match self.streak {
                     Some((j, n)) if j == i => Some((i, n + 1)),
@@ -268,6 +294,7 @@ mod tests {
             min_travel: 0.05,
             hold: 2,
             window: 1,
+            max_offset: 3.0,
         }
     }
 
@@ -317,5 +344,13 @@ mod tests {
         assert!(r.status()[1].started);
         r.mark_done(1);
         assert_eq!(r.posterior(), &[1.0, 0.0]);
+        // The last object left is certain, but the hand moving away from it is no reach for
+        // it: 6 cm backwards is 6σ off its line.
+        r.observe(&HandSample::new(0.4, 0.0, 0.0, 0.0));
+        assert_eq!(r.observe(&HandSample::new(0.5, 0.0, -0.06, 0.0)), None);
+        assert_eq!(r.posterior(), &[1.0, 0.0]);
+        let s = HandSample::new(0.6, -0.015, 0.06, 0.0);
+        assert_eq!(r.observe(&s), None);
+        assert_eq!(r.observe(&s), Some(0));
     }
 }
