@@ -60,12 +60,19 @@ fn frames(out: &Output) -> Vec<(f64, Option<String>)> {
 
 /// One line per sample, `t` first, with the sample's time; `started` a name or null.
 fn check_format(out: &Output, samples: &[HandSample]) -> Vec<(f64, Option<String>)> {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.lines().all(|l| l.starts_with("{\"t\":")), "{text}");
     let f = frames(out);
     assert_eq!(f.len(), samples.len());
-    assert!(f.iter().zip(samples).all(|((t, _), s)| (t - s.t).abs() < 1e-12));
+    assert!(f
+        .iter()
+        .zip(samples)
+        .all(|((t, _), s)| (t - s.t).abs() < 1e-12));
     assert_eq!(f[0].1, None);
     f
 }
@@ -92,7 +99,10 @@ fn one_json_line_per_frame_with_each_method() {
     // The default method is bayes.
     for method in [None, Some("bayes")] {
         let mut cmd = grove();
-        cmd.args(["intent", "--scenario"]).arg(&scenario).arg("--track").arg(&track);
+        cmd.args(["intent", "--scenario"])
+            .arg(&scenario)
+            .arg("--track")
+            .arg(&track);
         if let Some(m) = method {
             cmd.args(["--method", m]);
         }
@@ -175,7 +185,10 @@ fn unknown_method_and_missing_files_are_refused() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read /nonexistent/track.jsonl"));
-    let out = grove().args(["intent", "--track", "x.jsonl"]).output().unwrap();
+    let out = grove()
+        .args(["intent", "--track", "x.jsonl"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
 }
 
@@ -185,10 +198,18 @@ fn evaluate_prints_the_table() {
         .args(["intent", "--evaluate", "--trials", "10", "--seed", "3"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("10 trials per spacing, seed 3"), "{text}");
     // 4 spacings × 3 methods, after the header.
-    assert_eq!(text.lines().filter(|l| l.starts_with("| ")).count(), 13, "{text}");
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("| ")).count(),
+        13,
+        "{text}"
+    );
     assert!(text.contains("| 10 cm | bayes |"));
 }

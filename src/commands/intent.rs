@@ -32,16 +32,30 @@ pub struct Args {
     /// With --evaluate: the seed of the synthetic reaches.
     #[arg(long, default_value_t = 1, requires = "evaluate")]
     pub seed: u64,
+    /// With --evaluate: how much the simulated paths bow out (standard deviation per axis
+    /// across the line, as a fraction of the reach's length; default 0.02).
+    #[arg(long, requires = "evaluate", value_parser = curvature)]
+    pub curvature: Option<f64>,
+}
+
+fn curvature(arg: &str) -> Result<f64, String> {
+    match arg.parse::<f64>() {
+        Ok(c) if (0.0..=0.5).contains(&c) => Ok(c),
+        _ => Err(format!("`{arg}`: give a fraction between 0 and 0.5")),
+    }
 }
 
 /// Runs `grove intent`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.evaluate {
-        let config = EvalConfig {
+        let mut config = EvalConfig {
             trials: args.trials,
             seed: args.seed,
             ..EvalConfig::default()
         };
+        if let Some(c) = args.curvature {
+            config.person.curvature = c;
+        }
         let methods: Vec<Method> = match args.method {
             Some(m) => vec![m],
             None => Method::ALL.to_vec(),

@@ -184,7 +184,10 @@ impl BayesRecognizer {
         if self.first.len() < window {
             return None;
         }
-        Some((Self::mean(self.first.iter()), Self::mean(self.recent.iter())))
+        Some((
+            Self::mean(self.first.iter()),
+            Self::mean(self.recent.iter()),
+        ))
     }
 
     fn update(&mut self, raw: &Vector3<f64>) {
@@ -332,10 +335,17 @@ mod tests {
         // 4 cm along the right line, 28.07° off the left one (sin² = 0.221453): 1.88 cm
         // off it, e²/2σ² = 1.7716, posterior 0.8547 ≥ 0.8 — but under the 5 cm of travel.
         let along = Vector3::new(0.1, 0.4, 0.0).normalize() * 0.04;
-        assert_eq!(r.observe(&HandSample::new(0.2, along.x, along.y, 0.0)), None);
+        assert_eq!(
+            r.observe(&HandSample::new(0.2, along.x, along.y, 0.0)),
+            None
+        );
         let sin2 = (0.5f64 / 1.0625).powi(2);
         let want = 1.0 / (1.0 + (-0.0016 * sin2 / 0.0002).exp());
-        assert!((r.posterior()[1] - want).abs() < 1e-9, "{:?}", r.posterior());
+        assert!(
+            (r.posterior()[1] - want).abs() < 1e-9,
+            "{:?}",
+            r.posterior()
+        );
         // 6 cm along it, twice: decided on the second frame.
         let along = Vector3::new(0.1, 0.4, 0.0).normalize() * 0.06;
         let s = HandSample::new(0.3, along.x, along.y, 0.0);

@@ -80,7 +80,10 @@ pub fn trial(config: &EvalConfig, spacing: f64, number: u32) -> Trial {
     let targets: Vec<Target> = (0..n)
         .map(|k| {
             let x = (k as f64 - (n - 1) as f64 / 2.0) * spacing;
-            Target::new(format!("object{}", k + 1), centre + Vector3::new(x, 0.0, 0.0))
+            Target::new(
+                format!("object{}", k + 1),
+                centre + Vector3::new(x, 0.0, 0.0),
+            )
         })
         .collect();
     let start = Vector3::new(
@@ -240,8 +243,14 @@ impl Evaluation {
     pub fn table(&self) -> String {
         let c = &self.config;
         let mut out = format!(
-            "{} objects in a row, {:.2} m from the hand, {} trials per spacing, seed {}\n\n",
-            c.objects, c.distance, c.trials, c.seed
+            "{} objects in a row, {:.2} m from the hand, paths bowing by {:.1} % of their length, {} Hz tracker with {:.1} mm of noise, {} trials per spacing, seed {}\n\n",
+            c.objects,
+            c.distance,
+            c.person.curvature * 100.0,
+            c.tracker.rate_hz,
+            c.tracker.noise * 1000.0,
+            c.trials,
+            c.seed
         );
         out.push_str(
             "| spacing | method | first decision right | right ≤ 1/3 of the reach | right < 1/2 of the reach | median time (right) | undecided |\n",

@@ -102,7 +102,11 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order tables list them.
-    pub const ALL: [Method; 3] = [Method::Dissertation, Method::DissertationMotion, Method::Bayes];
+    pub const ALL: [Method; 3] = [
+        Method::Dissertation,
+        Method::DissertationMotion,
+        Method::Bayes,
+    ];
 
     /// The method's name on the command line.
     pub fn name(self) -> &'static str {

@@ -66,8 +66,8 @@ impl Reach {
     /// Where the hand is at time `t` (at the start before the onset, at the end after it).
     pub fn position(&self, t: f64) -> Vector3<f64> {
         let tau = self.fraction(t).clamp(0.0, 1.0);
-        let warped = tau + self.warp * (2.0 * std::f64::consts::PI * tau).sin()
-            / (2.0 * std::f64::consts::PI);
+        let warped = tau
+            + self.warp * (2.0 * std::f64::consts::PI * tau).sin() / (2.0 * std::f64::consts::PI);
         let s = min_jerk(warped);
         self.from + (self.to - self.from) * s + self.bend * (std::f64::consts::PI * s).sin()
     }

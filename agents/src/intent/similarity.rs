@@ -256,7 +256,10 @@ mod tests {
         // to b (−0.45, 0.2, 0)/0.49244 → cos = (0.27 + 0.16)/0.49244 = 0.87320.
         r.observe(&HandSample::new(0.066, 0.15, 0.2, 0.0));
         assert!(close(r.sim_score()[0], 1.0));
-        assert!(close(r.sim_score()[1], 0.43 / (0.45f64.powi(2) + 0.04).sqrt()));
+        assert!(close(
+            r.sim_score()[1],
+            0.43 / (0.45f64.powi(2) + 0.04).sqrt()
+        ));
         assert_eq!(r.chance(), &[2, 1]);
     }
 

@@ -106,10 +106,7 @@ impl<R: BufRead> TrackReader<R> {
         }
         if let Some(last) = self.last_t {
             if parsed.t < last {
-                return Err(self.error(format!(
-                    "t goes back in time, from {last} to {}",
-                    parsed.t
-                )));
+                return Err(self.error(format!("t goes back in time, from {last} to {}", parsed.t)));
             }
         }
         self.last_t = Some(parsed.t);
@@ -156,7 +153,9 @@ mod tests {
 
     #[test]
     fn reads_samples_and_skips_blank_lines() {
-        let track = read("{\"t\": 0.0, \"hand\": [0.1, -0.3, 0.1]}\n\n{\"t\":0.033,\"hand\":[0.1,-0.29,0.1]}\n");
+        let track = read(
+            "{\"t\": 0.0, \"hand\": [0.1, -0.3, 0.1]}\n\n{\"t\":0.033,\"hand\":[0.1,-0.29,0.1]}\n",
+        );
         assert_eq!(
             track,
             Ok(vec![
@@ -176,7 +175,10 @@ mod tests {
     fn errors_name_the_line() {
         let bad = "{\"t\": 0.0, \"hand\": [0, 0, 0]}\n{\"t\": 0.1, \"hand\": [0, 0]}\n";
         let e = read(bad).err().unwrap_or_default();
-        assert!(e.starts_with("track.jsonl line 2: not a hand sample"), "{e}");
+        assert!(
+            e.starts_with("track.jsonl line 2: not a hand sample"),
+            "{e}"
+        );
         let back = "{\"t\": 0.2, \"hand\": [0, 0, 0]}\n{\"t\": 0.1, \"hand\": [0, 0, 0]}\n";
         assert_eq!(
             read(back),
