@@ -7,7 +7,7 @@ use grove_agents::intent::{Follower, Method, Target, TrackReader};
 use grove_agents::{Metric, Scenario, Setup};
 use nalgebra::Vector3;
 use std::io::{BufRead, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `grove intent`.
@@ -98,7 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 }
 
 /// The scenario's objects and where their centres are, in the table frame.
-fn targets(path: &PathBuf) -> anyhow::Result<Vec<Target>> {
+fn targets(path: &Path) -> anyhow::Result<Vec<Target>> {
     let origin = path.display().to_string();
     let scenario = Scenario::load(path)?;
     let setup = Setup::from_scenario(&scenario, &origin, None, None, Metric::Grasp)?;

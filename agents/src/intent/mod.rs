@@ -25,7 +25,7 @@ pub use bayes::{BayesConfig, BayesRecognizer};
 pub use follow::Follower;
 pub use reach::{PersonConfig, Reach, SimulatedPerson, Tracker};
 pub use similarity::{SimReading, SimilarityConfig, SimilarityRecognizer};
-pub use track::{HandSample, TrackError, TrackReader};
+pub use track::{read_track, read_track_text, HandSample, TrackError, TrackReader};
 
 use nalgebra::Vector3;
 use std::fmt;

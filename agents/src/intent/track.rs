@@ -143,6 +143,11 @@ pub fn read_track(input: impl BufRead, origin: &str) -> Result<Vec<HandSample>, 
     TrackReader::new(input, origin).collect()
 }
 
+/// Reads a whole track from text; errors name it `track`.
+pub fn read_track_text(text: &str) -> Result<Vec<HandSample>, TrackError> {
+    read_track(text.as_bytes(), "track")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
