@@ -40,6 +40,8 @@ enum Command {
     Trials(commands::trials::Args),
     /// Random trees, teams and faults on purpose, each run judged by the independent checker.
     Chaos(commands::chaos::Args),
+    /// Infer which object a person's hand is going for, from a recorded track.
+    Intent(commands::intent::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Learn(args) => commands::learn::run(args),
         Command::Trials(args) => commands::trials::run(args),
         Command::Chaos(args) => commands::chaos::run(args),
+        Command::Intent(args) => commands::intent::run(args),
     };
     match result {
         Ok(code) => code,

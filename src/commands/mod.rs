@@ -4,6 +4,7 @@ pub mod bench;
 pub mod chaos;
 pub mod compare_metrics;
 pub mod demo;
+pub mod intent;
 pub mod learn;
 pub mod parse;
 pub mod run;
