@@ -4,6 +4,8 @@
 //! `run` function.
 
 mod commands;
+mod monitor;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -38,6 +40,8 @@ enum Command {
     Learn(commands::learn::Args),
     /// Run a task many times in random worlds and count the order objects were grabbed in.
     Trials(commands::trials::Args),
+    /// Serve the live monitor's page for a recorded trace, with a timeline to move through it.
+    Monitor(commands::monitor::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +66,7 @@ fn main() -> ExitCode {
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),
         Command::Trials(args) => commands::trials::run(args),
+        Command::Monitor(args) => commands::monitor::run(args),
     };
     match result {
         Ok(code) => code,

@@ -41,5 +41,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         diagram: Some(args.diagram),
         realtime: false,
         max_delay: None,
+        monitor: None,
+        monitor_linger: None,
+        progress: false,
+        no_progress: false,
     })
 }

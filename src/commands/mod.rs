@@ -4,6 +4,7 @@ pub mod bench;
 pub mod compare_metrics;
 pub mod demo;
 pub mod learn;
+pub mod monitor;
 pub mod parse;
 pub mod run;
 pub mod show;

@@ -1,12 +1,14 @@
 //! `grove run`: carry a task out with a team of simulated robots (contract in CONTRACTS.md).
 
+use crate::monitor::{self, Hub};
+use crate::progress;
 use anyhow::Context;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
 use grove_framework::picture;
-use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, RunReport};
+use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, Listener, RunReport};
 use grove_framework::task::{write_atomically, Tree};
 use grove_framework::trace::Event;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -49,6 +51,30 @@ pub struct Args {
     /// Delay each peer message by a seeded random time up to this many milliseconds.
     #[arg(long, value_name = "MS")]
     pub max_delay: Option<u64>,
+    /// Serve the live monitor's page and `/events` on this address (`127.0.0.1:8080`).
+    #[arg(long, value_name = "ADDR")]
+    pub monitor: Option<String>,
+    /// With `--monitor`: stop serving this many seconds after the run ends (default: serve until
+    /// interrupted).
+    #[arg(long, value_name = "S", requires = "monitor", value_parser = parse_seconds)]
+    pub monitor_linger: Option<f64>,
+    /// Show a one-line progress bar on standard error, leaves done of all (the default on a
+    /// terminal, without `--json`).
+    #[arg(long, conflicts_with = "no_progress")]
+    pub progress: bool,
+    /// Show no progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// Reads a number of seconds: finite and not negative.
+pub fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{s}` is not a number of seconds (0 or more, e.g. 30 or 2.5)"
+        )),
+    }
 }
 
 /// The allocation metric, on the command line.
@@ -105,22 +131,67 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.seed,
         args.metric.into(),
     )?;
-    let report = execute(&setup, &args)?;
-    finish(&setup, &report, &args)
+    let server = match &args.monitor {
+        Some(addr) => {
+            let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
+            let title = format!(
+                "grove run: {} agents, seed {}{}",
+                agents.len(),
+                args.seed.unwrap_or(1),
+                if args.realtime {
+                    ", wall clock"
+                } else {
+                    ", virtual time"
+                }
+            );
+            let hub = Arc::new(Hub::new(monitor::meta(&title, Some(&setup.tree), &agents)));
+            Some((monitor::start(addr, hub.clone())?, hub))
+        }
+        None => None,
+    };
+    let show_progress =
+        args.progress || (!args.no_progress && !args.json && std::io::stderr().is_terminal());
+    let bar = show_progress.then(|| progress::LeafBar::new(&setup.tree));
+    let hub = server.as_ref().map(|(_, hub)| hub.clone());
+    let report = execute(&setup, &args, hub.clone(), bar.clone());
+    if let Some(bar) = &bar {
+        bar.finish();
+    }
+    let code = finish(&setup, &report?, &args)?;
+    if let Some((server, hub)) = server {
+        hub.finish();
+        monitor::linger(server, args.monitor_linger)?;
+    }
+    Ok(code)
 }
 
-fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
+fn execute(
+    setup: &Setup,
+    args: &Args,
+    hub: Option<Arc<Hub>>,
+    bar: Option<progress::LeafBar>,
+) -> anyhow::Result<RunReport> {
     let json = args.json;
     let seed = args.seed.unwrap_or(1);
     let max_delay = args.max_delay;
     let job = async move {
         setup
             .run(|mut team| {
+                let mut sinks: Vec<Listener> = Vec::new();
                 if json {
-                    team = team.listener(Arc::new(|e: &Event| {
+                    sinks.push(Arc::new(|e: &Event| {
                         let mut out = std::io::stdout().lock();
                         let _ = writeln!(out, "{}", e.to_json_line());
                     }));
+                }
+                if let Some(hub) = hub {
+                    sinks.push(Arc::new(move |e: &Event| hub.push(e.to_json_line())));
+                }
+                if let Some(bar) = bar {
+                    sinks.push(bar.listener());
+                }
+                if let Some(listener) = fan_out(sinks) {
+                    team = team.listener(listener);
                 }
                 if let Some(ms) = max_delay {
                     team = team.delays(Delays {
@@ -141,6 +212,19 @@ fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
     .context("could not start the runtime")?;
     let (report, _world) = result?;
     Ok(report)
+}
+
+/// One listener that calls every one of `sinks` in turn (none when there are none).
+fn fan_out(mut sinks: Vec<Listener>) -> Option<Listener> {
+    match sinks.len() {
+        0 => None,
+        1 => sinks.pop(),
+        _ => Some(Arc::new(move |e: &Event| {
+            for s in &sinks {
+                s(e);
+            }
+        })),
+    }
 }
 
 fn finish(setup: &Setup, report: &RunReport, args: &Args) -> anyhow::Result<ExitCode> {
