@@ -2,10 +2,16 @@
 //! how often it was grabbed first, second, third… (the heat maps of figures 8.4 and 8.5).
 
 use super::run::MetricArg;
+use crate::progress;
 use anyhow::Context;
-use grove_agents::{robots_from_arg, trials};
+use grove_agents::scenario::RobotSpec;
+use grove_agents::trials::{TrialError, Trials};
+use grove_agents::{robots_from_arg, trials, Metric};
 use grove_framework::runtime::block_on_virtual;
 use grove_framework::task::write_atomically;
+use grove_framework::task::Tree;
+use indicatif::ProgressBar;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -33,6 +39,94 @@ pub struct Args {
     /// The heat map's title; default: how many trials and robots.
     #[arg(long)]
     pub title: Option<String>,
+    /// Show a one-line progress bar on standard error, trials done of all (the default on a
+    /// terminal).
+    #[arg(long, conflicts_with = "no_progress")]
+    pub progress: bool,
+    /// Show no progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// Runs the trials one at a time, moving `bar` on after each, and adds their results up
+/// exactly as `trials::run` does for the whole set (same counts, orders, trial numbers).
+async fn run_with_bar(
+    tree: &Tree,
+    robots: &[RobotSpec],
+    n: u32,
+    seed: u64,
+    metric: Metric,
+    bar: &ProgressBar,
+) -> Result<Trials, TrialError> {
+    let mut all: Option<Trials> = None;
+    let mut refused = Vec::new();
+    let mut first_refusal = None;
+    for i in 0..n {
+        let s = trials::trial_seed(seed, i);
+        let one = match trials::run(tree, robots, 1, s, metric).await {
+            Ok(one) => one,
+            Err(TrialError::Setup { error, .. }) => {
+                return Err(TrialError::Setup {
+                    trial: i + 1,
+                    seed: s,
+                    error,
+                })
+            }
+            Err(TrialError::Run { error, .. }) => {
+                refused.push((i + 1, error.to_string()));
+                first_refusal.get_or_insert(TrialError::Run {
+                    trial: i + 1,
+                    seed: s,
+                    error,
+                });
+                bar.inc(1);
+                continue;
+            }
+        };
+        refused.extend(one.refused.iter().map(|(_, why)| (i + 1, why.clone())));
+        match &mut all {
+            None => {
+                let mut first = one;
+                first.violations = first
+                    .violations
+                    .into_iter()
+                    .map(|(_, v)| (i + 1, v))
+                    .collect();
+                first.refused.clear();
+                all = Some(first);
+            }
+            Some(sum) => {
+                for (row, counts) in one.counts.iter().enumerate() {
+                    let into = &mut sum.counts[row];
+                    if into.len() < counts.len() {
+                        into.resize(counts.len(), 0);
+                    }
+                    for (pos, c) in counts.iter().enumerate() {
+                        into[pos] += c;
+                    }
+                }
+                sum.orders.extend(one.orders);
+                sum.seeds.extend(one.seeds);
+                sum.completed += one.completed;
+                sum.violations
+                    .extend(one.violations.into_iter().map(|(_, v)| (i + 1, v)));
+            }
+        }
+        bar.inc(1);
+    }
+    let Some(mut sum) = all else {
+        return match first_refusal {
+            Some(e) => Err(e),
+            // No trial ran at all (n = 0): the library's answer for an empty set.
+            None => trials::run(tree, robots, n, seed, metric).await,
+        };
+    };
+    sum.refused = refused;
+    let columns = sum.columns();
+    for row in &mut sum.counts {
+        row.resize(columns, 0);
+    }
+    Ok(sum)
 }
 
 /// Runs `grove trials`: prints the table of grab positions, writes the heat map if asked, and
@@ -40,13 +134,28 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let tree = super::read_tree(&args.task)?;
     let robots = robots_from_arg(&args.robots)?;
-    let results = block_on_virtual(trials::run(
-        &tree,
-        &robots,
-        args.trials,
-        args.seed,
-        args.metric.into(),
-    ))
+    let show_progress = args.progress || (!args.no_progress && std::io::stderr().is_terminal());
+    let results = if show_progress {
+        let bar = progress::bar(u64::from(args.trials), "trials");
+        let results = block_on_virtual(run_with_bar(
+            &tree,
+            &robots,
+            args.trials,
+            args.seed,
+            args.metric.into(),
+            &bar,
+        ));
+        bar.abandon();
+        results
+    } else {
+        block_on_virtual(trials::run(
+            &tree,
+            &robots,
+            args.trials,
+            args.seed,
+            args.metric.into(),
+        ))
+    }
     .context("could not start the runtime")??;
     println!("{tree}");
     println!(
