@@ -191,3 +191,36 @@ fn run_with_progress_keeps_the_json_clean() {
     assert!(a.status.success() && b.status.success());
     assert_eq!(a.stdout, b.stdout, "the bar goes to standard error only");
 }
+
+#[test]
+fn clients_connected_before_the_start_see_the_whole_run_live() {
+    let served = Served::start(&[
+        "run",
+        "--task",
+        TEA_TIME,
+        "--json",
+        "--monitor",
+        "127.0.0.1:0",
+        "--monitor-wait",
+        "3",
+        "--monitor-linger",
+        "300",
+    ]);
+    let addr = served.addr.clone();
+    let clients: Vec<_> = (0..3)
+        .map(|_| {
+            let addr = addr.clone();
+            std::thread::spawn(move || events(&addr).lines)
+        })
+        .collect();
+    let got: Vec<Vec<String>> = clients
+        .into_iter()
+        .map(|c| c.join().expect("a client"))
+        .collect();
+    let stdout = served.stop();
+    let json: Vec<String> = stdout.lines().map(str::to_string).collect();
+    assert!(json.len() > 50);
+    for lines in got {
+        assert_eq!(lines, json);
+    }
+}

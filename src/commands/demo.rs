@@ -43,6 +43,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         max_delay: None,
         monitor: None,
         monitor_linger: None,
+        monitor_wait: None,
         progress: false,
         no_progress: false,
     })

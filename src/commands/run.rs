@@ -58,6 +58,10 @@ pub struct Args {
     /// interrupted).
     #[arg(long, value_name = "S", requires = "monitor", value_parser = parse_seconds)]
     pub monitor_linger: Option<f64>,
+    /// With `--monitor`: wait until this many clients are connected to `/events` before the
+    /// run starts (to watch it from its first moment).
+    #[arg(long, value_name = "N", requires = "monitor")]
+    pub monitor_wait: Option<usize>,
     /// Show a one-line progress bar on standard error, leaves done of all (the default on a
     /// terminal, without `--json`).
     #[arg(long, conflicts_with = "no_progress")]
@@ -145,7 +149,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 }
             );
             let hub = Arc::new(Hub::new(monitor::meta(&title, Some(&setup.tree), &agents)));
-            Some((monitor::start(addr, hub.clone())?, hub))
+            let server = monitor::start(addr, hub.clone())?;
+            if let Some(n) = args.monitor_wait {
+                eprintln!("grove: waiting for {n} clients on /events");
+                hub.wait_for_clients(n);
+            }
+            Some((server, hub))
         }
         None => None,
     };
@@ -153,13 +162,19 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.progress || (!args.no_progress && !args.json && std::io::stderr().is_terminal());
     let bar = show_progress.then(|| progress::LeafBar::new(&setup.tree));
     let hub = server.as_ref().map(|(_, hub)| hub.clone());
+    let started = std::time::Instant::now();
     let report = execute(&setup, &args, hub.clone(), bar.clone());
+    let wall = started.elapsed();
     if let Some(bar) = &bar {
         bar.finish();
     }
     let code = finish(&setup, &report?, &args)?;
     if let Some((server, hub)) = server {
         hub.finish();
+        eprintln!(
+            "grove: the run took {:.1} ms of wall time",
+            wall.as_secs_f64() * 1e3
+        );
         monitor::linger(server, args.monitor_linger)?;
     }
     Ok(code)

@@ -1,7 +1,7 @@
 //! The hub: every JSON line of a run, in order, shared between the run (which appends) and the
 //! web server's clients (each of which reads from the start).
 
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use tokio::sync::watch;
 
 /// What the clients wait on: how many lines there are, and whether the run is over.
@@ -21,6 +21,19 @@ pub struct Hub {
     progress: watch::Sender<Progress>,
     /// The run's context for the page: the tree and the team, as JSON.
     meta: serde_json::Value,
+    /// How many `/events` clients are connected, and a signal when that changes.
+    clients: Mutex<usize>,
+    clients_changed: Condvar,
+}
+
+/// One connected `/events` client; it counts as connected until dropped.
+#[derive(Debug)]
+pub struct Client(Arc<Hub>);
+
+impl Drop for Client {
+    fn drop(&mut self) {
+        self.0.count_client(false);
+    }
 }
 
 impl Hub {
@@ -30,6 +43,8 @@ impl Hub {
             lines: Mutex::new(Vec::new()),
             progress: watch::Sender::new(Progress::default()),
             meta,
+            clients: Mutex::new(0),
+            clients_changed: Condvar::new(),
         }
     }
 
@@ -63,9 +78,9 @@ impl Hub {
         self.progress.send_modify(|p| p.finished = true);
     }
 
-    /// The line at `i`, if there is one yet.
-    pub fn line(&self, i: usize) -> Option<Arc<str>> {
-        self.lock().get(i).cloned()
+    /// The lines from index `i` on (none when there are none yet), taken under one lock.
+    pub fn lines_from(&self, i: usize) -> Vec<Arc<str>> {
+        self.lock().get(i..).map(<[_]>::to_vec).unwrap_or_default()
     }
 
     /// How many lines there are now.
@@ -77,6 +92,33 @@ impl Hub {
     /// A receiver that wakes whenever a line is added or the run ends.
     pub fn watch(&self) -> watch::Receiver<Progress> {
         self.progress.subscribe()
+    }
+
+    /// Counts a client in, until the returned guard is dropped.
+    pub fn client(self: &Arc<Hub>) -> Client {
+        self.count_client(true);
+        Client(self.clone())
+    }
+
+    fn count_client(&self, connected: bool) {
+        let mut n = self.clients.lock().unwrap_or_else(|e| e.into_inner());
+        if connected {
+            *n += 1;
+        } else {
+            *n = n.saturating_sub(1);
+        }
+        self.clients_changed.notify_all();
+    }
+
+    /// Blocks until at least `n` clients are connected to `/events`.
+    pub fn wait_for_clients(&self, n: usize) {
+        let mut now = self.clients.lock().unwrap_or_else(|e| e.into_inner());
+        while *now < n {
+            now = self
+                .clients_changed
+                .wait(now)
+                .unwrap_or_else(|e| e.into_inner());
+        }
     }
 
     /// The run's context for the page.
@@ -96,9 +138,16 @@ mod tests {
         hub.push("a".into());
         hub.push("b".into());
         assert_eq!(hub.len(), 2);
-        assert_eq!(hub.line(1).as_deref(), Some("b"));
-        assert_eq!(hub.line(2), None);
+        let from1: Vec<String> = hub.lines_from(1).iter().map(|l| l.to_string()).collect();
+        assert_eq!(from1, ["b"]);
+        assert!(hub.lines_from(2).is_empty());
+        assert!(hub.lines_from(3).is_empty());
         assert!(!rx.borrow().finished);
+        let hub = Arc::new(hub);
+        let c = hub.client();
+        hub.wait_for_clients(1);
+        drop(c);
+        assert_eq!(*hub.clients.lock().unwrap(), 0);
         hub.finish();
         assert_eq!(
             *rx.borrow(),

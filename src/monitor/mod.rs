@@ -52,12 +52,12 @@ pub fn start(addr: &str, hub: Arc<Hub>) -> anyhow::Result<Server> {
 pub fn linger(server: Server, linger: Option<f64>) -> anyhow::Result<()> {
     match linger {
         Some(s) => {
-            eprintln!("grove: the run is over; the monitor stops in {s} s");
+            eprintln!("grove: the monitor stops in {s} s");
             std::thread::sleep(Duration::from_secs_f64(s));
             server.stop()
         }
         None => {
-            eprintln!("grove: the run is over; the monitor serves it until interrupted (Ctrl-C)");
+            eprintln!("grove: the monitor serves until interrupted (Ctrl-C)");
             server.serve_forever()
         }
     }

@@ -302,7 +302,9 @@ function renderTiming() {
   const c = $('timing');
   const keys = visibleKeys();
   const lanes = Math.max(1, M.agents.length);
-  const rowH = lanes * LANE + GAP;
+  // Lanes thin out on very tall diagrams, which stay within what a canvas can hold.
+  const lane = Math.max(1, Math.min(LANE, Math.floor((30000 / Math.max(1, keys.length) - GAP) / lanes)));
+  const rowH = lanes * lane + GAP;
   const width = Math.max(600, $('timing-wrap').clientWidth - 4);
   const height = PAD + keys.length * rowH + 4;
   if (c.width !== width) c.width = width;
@@ -328,7 +330,9 @@ function renderTiming() {
     const y = PAD + i * rowH;
     g.fillStyle = '#333';
     const label = '  '.repeat(n.path.length) + n.label;
-    g.fillText(label.length > 32 ? label.slice(0, 31) + '\u2026' : label, 4, y + rowH / 2 - 1);
+    if (rowH >= 9) { // too thin rows go without labels
+      g.fillText(label.length > 32 ? label.slice(0, 31) + '\u2026' : label, 4, y + rowH / 2 - 1);
+    }
     M.agents.forEach((agent, a) => {
       const h = M.history.get(agent + '|' + key);
       if (!h) return;
@@ -338,7 +342,7 @@ function renderTiming() {
         const t1 = Math.min(j + 1 < h.length ? h[j + 1][0] : now, now);
         g.fillStyle = COLOURS[h[j][1]] || '#999';
         const x0 = x(t0);
-        g.fillRect(x0, y + a * LANE, Math.max(1, x(t1) - x0), LANE - 1);
+        g.fillRect(x0, y + a * lane, Math.max(1, x(t1) - x0), Math.max(1, lane - 1));
       }
     });
   });

@@ -1,7 +1,7 @@
 //! The web server: `/` the page, `/page.js` its script, `/meta` the run's tree and team,
 //! `/events` every JSON line of the run as Server-Sent Events, from the start for every client.
 
-use super::hub::Hub;
+use super::hub::{Client, Hub, Progress};
 use anyhow::Context;
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
@@ -10,11 +10,13 @@ use axum::response::{Html, IntoResponse};
 use axum::routing::get;
 use axum::Router;
 use futures_util::stream::{self, Stream};
+use std::collections::VecDeque;
 use std::convert::Infallible;
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::thread::JoinHandle;
-use tokio::sync::oneshot;
+use std::time::Duration;
+use tokio::sync::{oneshot, watch};
 
 /// The page: everything it needs comes from this server (no network beyond it).
 const PAGE: &str = include_str!("page.html");
@@ -134,6 +136,61 @@ fn first_line(headers: &HeaderMap) -> usize {
         .unwrap_or(0)
 }
 
+/// How long a client waits after being woken before it takes the new lines: lines come in
+/// bursts (a virtual-time run makes hundreds in milliseconds), and taking them in batches keeps
+/// the wake-ups, locks and writes few, so serving costs the run little. 25 ms is still live to
+/// the eye.
+const BATCH: Duration = Duration::from_millis(25);
+
+/// One client's place in the stream.
+struct Cursor {
+    hub: Arc<Hub>,
+    rx: watch::Receiver<Progress>,
+    /// The index of the next line to take from the hub.
+    next: usize,
+    /// Lines taken from the hub, not yet sent.
+    batch: VecDeque<Arc<str>>,
+    /// The `end` event has been sent.
+    ended: bool,
+    _client: Client,
+}
+
+impl Cursor {
+    /// The next event for this client, waiting for one; `None` at the end of the stream.
+    async fn next_event(&mut self) -> Option<Event> {
+        loop {
+            if self.ended {
+                return None;
+            }
+            if let Some(line) = self.batch.pop_front() {
+                let id = self.next - self.batch.len();
+                return Some(Event::default().id(id.to_string()).data(&*line));
+            }
+            let p = *self.rx.borrow_and_update();
+            let lines = self.hub.lines_from(self.next);
+            if !lines.is_empty() {
+                self.next += lines.len();
+                self.batch.extend(lines);
+                continue;
+            }
+            if p.finished && p.lines <= self.next {
+                self.ended = true;
+                let data = format!("{{\"lines\":{}}}", self.next);
+                return Some(Event::default().event("end").data(data));
+            }
+            if p.lines > self.next {
+                continue;
+            }
+            if self.rx.changed().await.is_err() {
+                return None;
+            }
+            if !self.rx.borrow().finished {
+                tokio::time::sleep(BATCH).await;
+            }
+        }
+    }
+}
+
 /// Every line as one event (`id:` its number from 1, `data:` the JSON line), then, once the
 /// run is over, one `end` event (its data `{"lines": N}`, so the page knows not to reconnect)
 /// and the end of the stream. Only the run's lines are unnamed (`message`) events.
@@ -141,34 +198,17 @@ async fn events(
     State(hub): State<Arc<Hub>>,
     headers: HeaderMap,
 ) -> Sse<impl Stream<Item = Result<Event, Infallible>>> {
-    let start = first_line(&headers);
-    let rx = hub.watch();
-    let stream = stream::unfold(
-        (hub, rx, start, false),
-        |(hub, mut rx, next, ended)| async move {
-            if ended {
-                return None;
-            }
-            loop {
-                if let Some(line) = hub.line(next) {
-                    let ev = Event::default().id((next + 1).to_string()).data(&*line);
-                    return Some((Ok(ev), (hub, rx, next + 1, false)));
-                }
-                let p = *rx.borrow_and_update();
-                if p.lines > next {
-                    continue;
-                }
-                if p.finished {
-                    let ev = Event::default()
-                        .event("end")
-                        .data(format!("{{\"lines\":{next}}}"));
-                    return Some((Ok(ev), (hub, rx, next, true)));
-                }
-                if rx.changed().await.is_err() {
-                    return None;
-                }
-            }
-        },
-    );
+    let cursor = Cursor {
+        next: first_line(&headers),
+        rx: hub.watch(),
+        batch: VecDeque::new(),
+        ended: false,
+        _client: hub.client(),
+        hub,
+    };
+    let stream = stream::unfold(cursor, |mut c| async move {
+        let ev = c.next_event().await?;
+        Some((Ok(ev), c))
+    });
     Sse::new(stream).keep_alive(KeepAlive::default())
 }
