@@ -1,7 +1,7 @@
 //! `--progress`: one-line progress bars on standard error (indicatif), for long runs and trials.
 
 use grove_framework::runtime::Listener;
-use grove_framework::task::Tree;
+use grove_framework::task::{GoalKind, Node, Tree};
 use grove_framework::trace::{Event, NodeState};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::HashSet;
@@ -15,12 +15,37 @@ pub fn bar(len: u64, unit: &str) -> ProgressBar {
     ProgressBar::new(len).with_style(style)
 }
 
-/// A run's progress: how many of the tree's leaves are done (on any agent).
+/// A run's progress: how many of the tree's leaves are done (on any agent), of all the leaves
+/// the task needs (an OR counts its committed branch, or its smallest before it commits).
 #[derive(Clone)]
 pub struct LeafBar {
     bar: ProgressBar,
+    tree: Arc<Tree>,
     leaves: Arc<HashSet<Vec<usize>>>,
     done: Arc<Mutex<HashSet<Vec<usize>>>>,
+}
+
+/// The leaves under `node` (at `path`) that the task needs done, given the leaves `done` so far.
+fn needed(node: &Node, path: &mut Vec<usize>, done: &HashSet<Vec<usize>>) -> (u64, bool) {
+    if node.as_leaf().is_some() {
+        return (1, done.contains(path.as_slice()));
+    }
+    let mut parts = Vec::new();
+    for (i, child) in node.children().iter().enumerate() {
+        path.push(i);
+        parts.push(needed(child, path, done));
+        path.pop();
+    }
+    let any_done = parts.iter().any(|p| p.1);
+    let n = if node.kind() == Some(&GoalKind::Or) {
+        match parts.iter().find(|p| p.1) {
+            Some(committed) => committed.0,
+            None => parts.iter().map(|p| p.0).min().unwrap_or(0),
+        }
+    } else {
+        parts.iter().map(|p| p.0).sum()
+    };
+    (n, any_done)
 }
 
 impl LeafBar {
@@ -32,8 +57,10 @@ impl LeafBar {
             .filter(|(_, n)| n.as_leaf().is_some())
             .map(|(p, _)| p.0)
             .collect();
+        let total = needed(&tree.root, &mut Vec::new(), &HashSet::new()).0;
         LeafBar {
-            bar: bar(leaves.len() as u64, "leaves"),
+            bar: bar(total, "leaves"),
+            tree: Arc::new(tree.clone()),
             leaves: Arc::new(leaves),
             done: Arc::new(Mutex::new(HashSet::new())),
         }
@@ -44,12 +71,10 @@ impl LeafBar {
         if e.state() != Some(NodeState::Done) || !self.leaves.contains(&e.path.0) {
             return;
         }
-        let first = self
-            .done
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .insert(e.path.0.clone());
-        if first {
+        let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
+        if done.insert(e.path.0.clone()) {
+            self.bar
+                .set_length(needed(&self.tree.root, &mut Vec::new(), &done).0);
             self.bar.inc(1);
             self.bar.set_message(format!("(t = {:.1} s)", e.t));
         }
@@ -93,7 +118,10 @@ mod tests {
 
     #[test]
     fn counts_each_leaf_once_and_goals_not_at_all() {
-        let tree = grove_framework::parse("(AND (PLACE a) (THEN (PLACE b) (PLACE c)))").unwrap();
+        let tree = grove_framework::parse(
+            "(AND (PLACE a) (THEN (PLACE b) (PLACE c)) (OR (PLACE d) (THEN (PLACE e) (PLACE f))))",
+        )
+        .unwrap();
         let bar = LeafBar::new(&tree);
         bar.record(&ev(vec![0], NodeState::Working));
         assert_eq!(bar.position(), 0);
@@ -102,6 +130,15 @@ mod tests {
         bar.record(&ev(vec![1], NodeState::Done)); // a goal node
         bar.record(&ev(vec![1, 1], NodeState::Done));
         assert_eq!(bar.position(), 2);
-        assert_eq!(bar.bar.length(), Some(3));
+        assert_eq!(
+            bar.bar.length(),
+            Some(4),
+            "the OR's smallest branch, before it commits"
+        );
+        bar.record(&ev(vec![2, 1, 0], NodeState::Done));
+        assert_eq!(bar.bar.length(), Some(5), "the OR's committed branch");
+        bar.record(&ev(vec![2, 1, 1], NodeState::Done));
+        bar.record(&ev(vec![0, 0], NodeState::Done)); // no such leaf
+        assert_eq!(bar.position(), 4);
     }
 }
