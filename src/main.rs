@@ -4,6 +4,8 @@
 //! `run` function.
 
 mod commands;
+mod monitor;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -42,6 +44,8 @@ enum Command {
     Chaos(commands::chaos::Args),
     /// Infer which object a person's hand is going for, from a recorded track.
     Intent(commands::intent::Args),
+    /// Serve the live monitor's page for a recorded trace, with a timeline to move through it.
+    Monitor(commands::monitor::Args),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Trials(args) => commands::trials::run(args),
         Command::Chaos(args) => commands::chaos::run(args),
         Command::Intent(args) => commands::intent::run(args),
+        Command::Monitor(args) => commands::monitor::run(args),
     };
     match result {
         Ok(code) => code,

@@ -46,5 +46,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         node_panics: None,
         kill: Vec::new(),
         late: Vec::new(),
+        monitor: None,
+        monitor_linger: None,
+        monitor_wait: None,
+        progress: false,
+        no_progress: false,
     })
 }

@@ -6,6 +6,7 @@ pub mod compare_metrics;
 pub mod demo;
 pub mod intent;
 pub mod learn;
+pub mod monitor;
 pub mod parse;
 pub mod run;
 pub mod show;

@@ -1,14 +1,16 @@
 //! `grove run`: carry a task out with a team of simulated robots (contract in CONTRACTS.md).
 
+use crate::monitor::{self, Hub};
+use crate::progress;
 use anyhow::Context;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
 use grove_framework::picture;
 use grove_framework::runtime::{
-    block_on_realtime, block_on_virtual, Delays, LinkFaults, RunReport,
+    block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener, RunReport,
 };
 use grove_framework::task::{write_atomically, Tree};
 use grove_framework::trace::Event;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -70,6 +72,24 @@ pub struct Args {
     /// Let an agent join the team only at a virtual time, e.g. `robot3@10` (repeatable).
     #[arg(long, value_name = "NAME@T", value_parser = agent_at)]
     pub late: Vec<(String, f64)>,
+    /// Serve the live monitor's page and `/events` on this address (`127.0.0.1:8080`).
+    #[arg(long, value_name = "ADDR")]
+    pub monitor: Option<String>,
+    /// With `--monitor`: stop serving this many seconds after the run ends (default: serve until
+    /// interrupted).
+    #[arg(long, value_name = "S", requires = "monitor", value_parser = parse_seconds)]
+    pub monitor_linger: Option<f64>,
+    /// With `--monitor`: wait until this many clients are connected to `/events` before the
+    /// run starts (to watch it from its first moment).
+    #[arg(long, value_name = "N", requires = "monitor")]
+    pub monitor_wait: Option<usize>,
+    /// Show a one-line progress bar on standard error, leaves done of all (the default on a
+    /// terminal, without `--json`).
+    #[arg(long, conflicts_with = "no_progress")]
+    pub progress: bool,
+    /// Show no progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 /// Reads a probability: a number from 0 to 1.
@@ -101,6 +121,16 @@ pub fn agent_at(s: &str) -> Result<(String, f64), String> {
         return Err(format!("`{s}`: the time must be between 0 and 1e9 seconds"));
     }
     Ok((name.to_string(), t))
+}
+
+/// Reads a number of seconds: finite and not negative.
+pub fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{s}` is not a number of seconds (0 or more, e.g. 30 or 2.5)"
+        )),
+    }
 }
 
 /// The allocation metric, on the command line.
@@ -157,11 +187,57 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.seed,
         args.metric.into(),
     )?;
-    let report = execute(&setup, &args)?;
-    finish(&setup, &report, &args)
+    let server = match &args.monitor {
+        Some(addr) => {
+            let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
+            let title = format!(
+                "grove run: {} agents, seed {}{}",
+                agents.len(),
+                args.seed.unwrap_or(1),
+                if args.realtime {
+                    ", wall clock"
+                } else {
+                    ", virtual time"
+                }
+            );
+            let hub = Arc::new(Hub::new(monitor::meta(&title, Some(&setup.tree), &agents)));
+            let server = monitor::start(addr, hub.clone())?;
+            if let Some(n) = args.monitor_wait {
+                eprintln!("grove: waiting for {n} clients on /events");
+                hub.wait_for_clients(n);
+            }
+            Some((server, hub))
+        }
+        None => None,
+    };
+    let show_progress =
+        args.progress || (!args.no_progress && !args.json && std::io::stderr().is_terminal());
+    let bar = show_progress.then(|| progress::LeafBar::new(&setup.tree));
+    let hub = server.as_ref().map(|(_, hub)| hub.clone());
+    let started = std::time::Instant::now();
+    let report = execute(&setup, &args, hub.clone(), bar.clone());
+    let wall = started.elapsed();
+    if let Some(bar) = &bar {
+        bar.finish();
+    }
+    let code = finish(&setup, &report?, &args)?;
+    if let Some((server, hub)) = server {
+        hub.finish();
+        eprintln!(
+            "grove: the run took {:.1} ms of wall time",
+            wall.as_secs_f64() * 1e3
+        );
+        monitor::linger(server, args.monitor_linger)?;
+    }
+    Ok(code)
 }
 
-fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
+fn execute(
+    setup: &Setup,
+    args: &Args,
+    hub: Option<Arc<Hub>>,
+    bar: Option<progress::LeafBar>,
+) -> anyhow::Result<RunReport> {
     let json = args.json;
     let seed = args.seed.unwrap_or(1);
     let max_delay = args.max_delay;
@@ -176,11 +252,21 @@ fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
     let job = async move {
         setup
             .run(|mut team| {
+                let mut sinks: Vec<Listener> = Vec::new();
                 if json {
-                    team = team.listener(Arc::new(|e: &Event| {
+                    sinks.push(Arc::new(|e: &Event| {
                         let mut out = std::io::stdout().lock();
                         let _ = writeln!(out, "{}", e.to_json_line());
                     }));
+                }
+                if let Some(hub) = hub {
+                    sinks.push(Arc::new(move |e: &Event| hub.push(e.to_json_line())));
+                }
+                if let Some(bar) = bar {
+                    sinks.push(bar.listener());
+                }
+                if let Some(listener) = fan_out(sinks) {
+                    team = team.listener(listener);
                 }
                 if let Some(ms) = max_delay {
                     team = team.delays(Delays {
@@ -208,6 +294,19 @@ fn execute(setup: &Setup, args: &Args) -> anyhow::Result<RunReport> {
     .context("could not start the runtime")?;
     let (report, _world) = result?;
     Ok(report)
+}
+
+/// One listener that calls every one of `sinks` in turn (none when there are none).
+fn fan_out(mut sinks: Vec<Listener>) -> Option<Listener> {
+    match sinks.len() {
+        0 => None,
+        1 => sinks.pop(),
+        _ => Some(Arc::new(move |e: &Event| {
+            for s in &sinks {
+                s(e);
+            }
+        })),
+    }
 }
 
 fn finish(setup: &Setup, report: &RunReport, args: &Args) -> anyhow::Result<ExitCode> {
