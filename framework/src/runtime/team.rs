@@ -334,8 +334,15 @@ impl Team {
     /// do it (by their potential now, before the start).
     fn hold_needs(&self, tree: &Tree) -> Needs {
         let kept = kept_holds(tree, &self.rules, &self.behaviours);
-        let nodes = tree.nodes();
         let mut out = Needs::new();
+        if kept.is_empty() {
+            return out;
+        }
+        let nodes = tree.nodes();
+        let index: HashMap<&Path, usize> =
+            nodes.iter().enumerate().map(|(i, (p, _))| (p, i)).collect();
+        // Each leaf's able agents, asked once however many WHILEs enclose it.
+        let mut able: HashMap<usize, std::collections::BTreeSet<AgentIx>> = HashMap::new();
         for (hold, (hold_path, _)) in nodes.iter().enumerate() {
             if !kept.contains(hold_path) {
                 continue;
@@ -343,19 +350,25 @@ impl Team {
             let Some((_, up)) = hold_path.0.split_last() else {
                 continue;
             };
-            let goal = Path(up.to_vec());
+            let Some(&goal) = index.get(&Path(up.to_vec())) else {
+                continue;
+            };
+            // The WHILE's subtree is a run of the preorder: its leaves are all in it.
+            let end = goal + nodes[goal].1.size();
             let mut needs = Vec::new();
-            for (id, (path, node)) in nodes.iter().enumerate() {
+            for (id, (_, node)) in nodes.iter().enumerate().take(end).skip(goal) {
                 let Some(leaf) = node.as_leaf() else { continue };
-                if path == hold_path || !path.starts_with(&goal) {
+                if id == hold {
                     continue;
                 }
-                let behaviour = self.behaviours.for_leaf(leaf);
-                let able = (0..self.members.len())
-                    .filter(|&m| behaviour.potential(leaf, self.members[m].body.as_ref()) > 0.0)
-                    .map(|m| AgentIx(m as u16))
-                    .collect();
-                needs.push((NodeId(id as u32), able));
+                let agents = able.entry(id).or_insert_with(|| {
+                    let behaviour = self.behaviours.for_leaf(leaf);
+                    (0..self.members.len())
+                        .filter(|&m| behaviour.potential(leaf, self.members[m].body.as_ref()) > 0.0)
+                        .map(|m| AgentIx(m as u16))
+                        .collect()
+                });
+                needs.push((NodeId(id as u32), agents.clone()));
             }
             out.insert(NodeId(hold as u32), needs);
         }
