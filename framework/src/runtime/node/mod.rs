@@ -281,10 +281,13 @@ impl Node<'_> {
     }
 
     fn status(&self) -> ChildStatus {
-        match &self.core.role {
+        let mut status = match &self.core.role {
             RoleState::Goal(g) => g.status(),
             RoleState::Leaf(l) => l.status(self.core.active),
-        }
+        };
+        // Claims matter to OR ancestors alone: elsewhere they would only be more messages.
+        status.claimed &= self.out.plan.under_or;
+        status
     }
 
     /// Sends the node's status to its parent when it changed (at the root: tells the agent

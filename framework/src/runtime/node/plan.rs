@@ -22,6 +22,9 @@ pub(crate) struct NodePlan {
     pub parent: Option<(NodeId, usize)>,
     /// The children's ids, in the order written.
     pub children: Vec<NodeId>,
+    /// Some ancestor is exclusive (an OR): only then is whether the node is claimed news to
+    /// anyone ([`ChildStatus::claimed`](crate::runtime::ChildStatus::claimed)).
+    pub under_or: bool,
     /// What kind of node it is.
     pub kind: PlanKind,
 }
@@ -77,7 +80,7 @@ impl TreePlan {
             .collect();
         let id_of = |p: &Path| index.get(p).copied().unwrap_or(NodeId(0));
         let kept = kept_holds(tree, rules, behaviours);
-        let mut nodes = Vec::with_capacity(flat.len());
+        let mut nodes: Vec<NodePlan> = Vec::with_capacity(flat.len());
         for (i, (path, node)) in flat.iter().enumerate() {
             let kind = match node {
                 Node::Goal(goal) => {
@@ -117,11 +120,17 @@ impl TreePlan {
                 let pp = Path(up.to_vec());
                 (id_of(&pp), last)
             });
+            // Preorder: the parent is already planned.
+            let under_or = parent.is_some_and(|(p, _)| {
+                let up = &nodes[p.0 as usize];
+                up.under_or || matches!(&up.kind, PlanKind::Goal { rule, .. } if rule.exclusive())
+            });
             nodes.push(NodePlan {
                 id: NodeId(i as u32),
                 path: path.clone(),
                 label: node.label(),
                 parent,
+                under_or,
                 children: (0..node.children().len())
                     .map(|c| id_of(&path.child(c)))
                     .collect(),
