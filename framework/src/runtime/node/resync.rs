@@ -14,7 +14,7 @@
 use super::leaf::Claim;
 use super::plan::PlanKind;
 use super::{Node, RoleState};
-use crate::runtime::protocol::{AgentIx, GoalMsg, NodeMsg, PeerMsg, PeerSnapshot};
+use crate::runtime::protocol::{AgentIx, GoalMsg, LeafMsg, NodeMsg, PeerMsg, PeerSnapshot};
 use std::collections::BTreeSet;
 
 impl Node<'_> {
@@ -82,8 +82,19 @@ impl Node<'_> {
         self.core.reported = None;
         match &self.core.role {
             RoleState::Goal(g) => {
-                for c in g.children.iter().flatten() {
+                // A child that asked for its activation while this actor was down asked in
+                // vain: say it again to every child (a child ignores an activation it has).
+                let holds = match &out.plan.kind {
+                    PlanKind::Goal { holds, .. } => holds.as_slice(),
+                    PlanKind::Leaf { .. } => &[],
+                };
+                for (i, c) in g.children.iter().enumerate() {
+                    let Some(c) = c else { continue };
                     let _ = c.cast(NodeMsg::ResendStatus);
+                    let _ = c.cast(NodeMsg::Activation(g.sent[i]));
+                    if g.released && holds.get(i).copied().unwrap_or(false) {
+                        let _ = c.cast(NodeMsg::Leaf(LeafMsg::ReleaseHold));
+                    }
                 }
                 if let Some(p) = &g.proposal {
                     for peer in p.ballot.pending() {
