@@ -121,10 +121,6 @@ fn tree(rng: &mut ChaCha8Rng) -> Tree {
     Tree::new(node(rng, 3, false, &mut next))
 }
 
-fn has_while(node: &Node) -> bool {
-    node.kind() == Some(&GoalKind::While) || node.children().iter().any(has_while)
-}
-
 impl ChaosCase {
     /// The case drawn from `seed`.
     pub fn from_seed(seed: u64) -> ChaosCase {
@@ -288,23 +284,80 @@ impl ChaosCase {
     /// Whether some agent that is not killed can finish the task: enough of them for the
     /// tree's WHILEs (two), and each leaf within some survivor's reach at the start.
     fn capable_survivor(&self, setup: &Setup, robots: &[RobotSpec]) -> bool {
-        let survivors: Vec<usize> = (0..robots.len())
-            .filter(|i| self.kills.iter().all(|(k, _)| k != i))
-            .collect();
-        let needed = if has_while(&self.tree.root) { 2 } else { 1 };
-        if survivors.len() < needed {
-            return false;
+        let killed_at = |i: usize| self.kills.iter().find(|(k, _)| *k == i).map(|(_, t)| *t);
+        // A late joiner counts only if someone is still alive to tell it what was done.
+        if let Some((late, at)) = self.late {
+            let someone_there =
+                (0..robots.len()).any(|i| i != late && killed_at(i).is_none_or(|t| t > at));
+            if !someone_there {
+                return false;
+            }
         }
+        let survivors: Vec<usize> = (0..robots.len())
+            .filter(|&i| killed_at(i).is_none())
+            .collect();
         let (team, _) = crate::sim_team(setup.world.clone(), setup.weights);
         let behaviours = standard_behaviours(setup.weights);
-        self.tree.leaves().iter().all(|leaf| {
-            survivors.iter().any(|&i| {
-                team.members().get(i).is_some_and(|m| {
-                    behaviours.for_leaf(leaf).potential(leaf, m.body.as_ref()) > 0.0
-                })
+        let able = |i: usize, leaf: &grove_framework::task::Leaf| {
+            team.members()
+                .get(i)
+                .is_some_and(|m| behaviours.for_leaf(leaf).potential(leaf, m.body.as_ref()) > 0.0)
+        };
+        if !self
+            .tree
+            .leaves()
+            .iter()
+            .all(|leaf| survivors.iter().any(|&i| able(i, leaf)))
+        {
+            return false;
+        }
+        // Each WHILE: a survivor able to hold, and for each action leaf another able to do it.
+        whiles(&self.tree.root).into_iter().all(|(hold, action)| {
+            survivors.iter().any(|&h| {
+                able(h, &hold)
+                    && action
+                        .iter()
+                        .all(|leaf| survivors.iter().any(|&a| a != h && able(a, leaf)))
             })
         })
     }
+}
+
+/// Each WHILE of the tree: its HOLD leaf and the leaves of its action.
+fn whiles(
+    node: &Node,
+) -> Vec<(
+    grove_framework::task::Leaf,
+    Vec<grove_framework::task::Leaf>,
+)> {
+    let mut out = Vec::new();
+    if node.kind() == Some(&GoalKind::While) {
+        let hold = node
+            .children()
+            .iter()
+            .filter_map(Node::as_leaf)
+            .find(|l| l.is_hold())
+            .cloned();
+        if let Some(hold) = hold {
+            let action = node
+                .children()
+                .iter()
+                .filter(|c| c.as_leaf() != Some(&hold))
+                .flat_map(|c| {
+                    Tree::new(c.clone())
+                        .leaves()
+                        .into_iter()
+                        .cloned()
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+            out.push((hold, action));
+        }
+    }
+    for c in node.children() {
+        out.extend(whiles(c));
+    }
+    out
 }
 
 /// A chaos campaign's counts.

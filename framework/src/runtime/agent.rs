@@ -259,8 +259,10 @@ impl Actor for AgentActor {
     ) -> Result<(), ActorProcessingErr> {
         let mut core = lock_agent(&state.cell);
         if state.restart {
-            // Every node lost its mailbox: each asks around. Then the arm picks up.
+            // Every node lost its mailbox: each asks around (the root's activation comes from
+            // here). Then the arm picks up.
             core.tell_all(|| NodeMsg::Resync);
+            core.tell(NodeId(0), NodeMsg::Activation(true));
             match core.arm {
                 Arm::Idle | Arm::Deciding { .. } => core.decide(),
                 Arm::Acquiring { acq, leaf } => {
@@ -598,6 +600,10 @@ async fn restart_node(
         );
     }
     let _ = actor.cast(NodeMsg::Resync);
+    // The root's activation comes from the agent, not a parent: say it again.
+    if plan.parent.is_none() {
+        let _ = actor.cast(NodeMsg::Activation(true));
+    }
     // What this agent told the leaf may have died with its mailbox: say it again (both
     // messages are ignored by a leaf that already knows).
     if core.arm == (Arm::Working { leaf: id }) {

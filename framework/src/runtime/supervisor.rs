@@ -214,7 +214,21 @@ impl Actor for TeamActor {
                 state.kill(ix, "killed".into());
             }
             TeamMsg::Join(ix) => {
-                if state.runs[ix.0 as usize].life == Life::Waiting && !state.ended {
+                let anyone = state.runs.iter().any(|r| r.life == Life::Living);
+                if !anyone && state.runs.iter().any(|r| r.life == Life::Dead) {
+                    // Nobody is left to tell it what was done: the team died out.
+                    let name = state.runs[ix.0 as usize].member.ctx.name.clone();
+                    state.finish(
+                        false,
+                        Some(Stall {
+                            path: None,
+                            leaf: String::new(),
+                            why: format!(
+                                "every agent of the team died before {name} joined, and nobody is left to tell it what was done"
+                            ),
+                        }),
+                    );
+                } else if state.runs[ix.0 as usize].life == Life::Waiting && !state.ended {
                     let ctx = state.runs[ix.0 as usize].member.ctx.clone();
                     ctx.recorder
                         .record(&ctx.name, &Path::root(), EventKind::Joined);
@@ -289,6 +303,11 @@ impl TeamState {
         ix: AgentIx,
         late: bool,
     ) -> Result<(), ActorProcessingErr> {
+        if self.runs[ix.0 as usize].life == Life::Waiting {
+            // Alive on the network before its actor starts: its first resync reaches its peers.
+            self.runs[ix.0 as usize].life = Life::Living;
+            self.network.join(ix);
+        }
         let run = &mut self.runs[ix.0 as usize];
         let (agent, _) = Actor::spawn_linked(
             None,
@@ -304,10 +323,6 @@ impl TeamState {
         )
         .await?;
         run.actor = Some(agent);
-        if run.life == Life::Waiting {
-            run.life = Life::Living;
-            self.network.join(ix);
-        }
         Ok(())
     }
 

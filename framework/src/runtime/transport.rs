@@ -102,7 +102,7 @@ struct Members {
 /// [`LinkFaults`], frames are lost or repeated on purpose.
 pub struct LocalNetwork {
     members: Mutex<Members>,
-    links: OnceLock<Vec<mpsc::UnboundedSender<(AgentIx, Frame)>>>,
+    links: OnceLock<Vec<mpsc::UnboundedSender<(AgentIx, Frame, Instant)>>>,
     size: usize,
     faults: LinkFaults,
     draws: Mutex<ChaCha8Rng>,
@@ -126,7 +126,7 @@ impl LocalNetwork {
             let mut links = Vec::with_capacity(size * size);
             for from in 0..size {
                 for to in 0..size {
-                    let (tx, rx) = mpsc::unbounded_channel::<(AgentIx, Frame)>();
+                    let (tx, rx) = mpsc::unbounded_channel::<(AgentIx, Frame, Instant)>();
                     links.push(tx);
                     let seed = d.seed ^ ((from as u64) << 32) ^ (to as u64) ^ 0x9e37_79b9;
                     tokio::spawn(carry(Arc::downgrade(&net), d, seed, rx));
@@ -225,23 +225,24 @@ impl LocalNetwork {
     }
 }
 
-/// Carries one link's frames, each after its random delay, in order.
+/// Carries one link's frames, each its random delay after it was sent, in order (a frame
+/// never overtakes an earlier one, and waits for no more than that).
 async fn carry(
     net: Weak<LocalNetwork>,
     d: Delays,
     seed: u64,
-    mut rx: mpsc::UnboundedReceiver<(AgentIx, Frame)>,
+    mut rx: mpsc::UnboundedReceiver<(AgentIx, Frame, Instant)>,
 ) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut last = Instant::now();
-    while let Some((to, frame)) = rx.recv().await {
+    while let Some((to, frame, sent)) = rx.recv().await {
         let span = d.max.saturating_sub(d.min).as_nanos() as u64;
         let extra = if span == 0 {
             0
         } else {
             rng.random_range(0..=span)
         };
-        let at = (Instant::now() + d.min + Duration::from_nanos(extra)).max(last);
+        let at = (sent + d.min + Duration::from_nanos(extra)).max(last);
         last = at;
         tokio::time::sleep_until(at).await;
         let Some(net) = net.upgrade() else { return };
@@ -257,7 +258,7 @@ impl PeerTransport for LocalNetwork {
             match self.links.get() {
                 Some(links) => {
                     if let Some(tx) = links.get(link) {
-                        let _ = tx.send((to, frame.clone()));
+                        let _ = tx.send((to, frame.clone(), Instant::now()));
                     }
                 }
                 None => self.deliver(to, frame.clone()),
