@@ -235,6 +235,12 @@ impl Team {
     /// has a rule, every leaf has an agent able to do it, every WHILE has a holder and a
     /// teammate.
     pub fn check(&self, tree: &Tree) -> Result<(), RunError> {
+        self.checked(tree).map(|_| ())
+    }
+
+    /// [`Team::check`], giving back what each hold's action needs (a run's hold admission
+    /// reads it too, so it is worked out once).
+    fn checked(&self, tree: &Tree) -> Result<Needs, RunError> {
         // First, before anything walks the tree: its size and depth are bounded.
         crate::task::check(tree)?;
         if self.members.is_empty() {
@@ -245,7 +251,8 @@ impl Team {
                 return Err(RunError::DuplicateName(m.name.clone()));
             }
         }
-        let excluded = self.hold_exclusions(tree);
+        let needs = self.hold_needs(tree);
+        let excluded = self.hold_exclusions(&needs);
         let ids: HashMap<Path, NodeId> = tree
             .nodes()
             .into_iter()
@@ -293,7 +300,7 @@ impl Team {
                 }
             }
         }
-        Ok(())
+        Ok(needs)
     }
 
     /// Holds under way form one chain of nested WHILEs (see the runtime's `holds` module), so
@@ -318,9 +325,9 @@ impl Team {
 
     /// For each member, the holds it must never take: those whose WHILE's action has a leaf
     /// that this member alone can do. Holding, it would wait for itself forever.
-    fn hold_exclusions(&self, tree: &Tree) -> Vec<HashSet<NodeId>> {
+    fn hold_exclusions(&self, needs: &Needs) -> Vec<HashSet<NodeId>> {
         let mut out = vec![HashSet::new(); self.members.len()];
-        for (hold, needs) in self.hold_needs(tree) {
+        for (&hold, needs) in needs {
             for (_, able) in needs {
                 if let [only] = able.iter().collect::<Vec<_>>().as_slice() {
                     out[only.0 as usize].insert(hold);
@@ -452,7 +459,7 @@ impl Team {
     /// living agent can make progress any more (see [`RunReport::stall`]), or at the time
     /// limit.
     pub async fn run(&self, tree: &Tree) -> Result<RunReport, RunError> {
-        self.check(tree)?;
+        let needs = self.checked(tree)?;
         let n = self.members.len();
         let mut schedule = Schedule::default();
         for (name, at) in &self.kills {
@@ -485,7 +492,7 @@ impl Team {
         let transport: Arc<dyn PeerTransport> = network.clone();
         let kept = kept_holds(tree, &self.rules, &self.behaviours);
         let mut holds_plan = holds::plan(tree, |path, _| kept.contains(path));
-        holds_plan.needs = self.hold_needs(tree);
+        holds_plan.needs = needs;
         let holds_plan = Arc::new(holds_plan);
         let max_delay = self.delays.map_or(Duration::ZERO, |d| d.max);
         let rto = self.rto.unwrap_or_else(|| {

@@ -208,6 +208,19 @@ impl LocalNetwork {
         }
     }
 
+    /// Puts one copy of `frame` on its link (or delivers it at once, with no delays).
+    fn carry_one(&self, to: AgentIx, frame: Frame) {
+        match self.links.get() {
+            Some(links) => {
+                let link = frame.from().0 as usize * self.size + to.0 as usize;
+                if let Some(tx) = links.get(link) {
+                    let _ = tx.send((to, frame, Instant::now()));
+                }
+            }
+            None => self.deliver(to, frame),
+        }
+    }
+
     /// How many copies of a frame the link carries: 0 (lost), 1, or 2 (repeated).
     fn copies(&self) -> usize {
         let f = self.faults;
@@ -252,16 +265,12 @@ async fn carry(
 
 impl PeerTransport for LocalNetwork {
     fn send(&self, to: AgentIx, frame: Frame) {
-        let copies = self.copies();
-        let link = frame.from().0 as usize * self.size + to.0 as usize;
-        for _ in 0..copies {
-            match self.links.get() {
-                Some(links) => {
-                    if let Some(tx) = links.get(link) {
-                        let _ = tx.send((to, frame.clone(), Instant::now()));
-                    }
-                }
-                None => self.deliver(to, frame.clone()),
+        match self.copies() {
+            0 => {}
+            1 => self.carry_one(to, frame),
+            _ => {
+                self.carry_one(to, frame.clone());
+                self.carry_one(to, frame);
             }
         }
     }
