@@ -5,6 +5,7 @@
 
 mod commands;
 mod monitor;
+mod processes;
 mod progress;
 
 use clap::{Parser, Subcommand};
@@ -46,6 +47,11 @@ enum Command {
     Intent(commands::intent::Args),
     /// Serve the live monitor's page for a recorded trace, with a timeline to move through it.
     Monitor(commands::monitor::Args),
+    /// Run one agent of a team spread over processes or machines (README, "A team on two
+    /// machines").
+    Agent(commands::agent::Args),
+    /// Run the simulated world of a team spread over processes (and its zenoh router).
+    World(processes::world::Args),
 }
 
 fn main() -> ExitCode {
@@ -73,6 +79,8 @@ fn main() -> ExitCode {
         Command::Chaos(args) => commands::chaos::run(args),
         Command::Intent(args) => commands::intent::run(args),
         Command::Monitor(args) => commands::monitor::run(args),
+        Command::Agent(args) => commands::agent::run(args),
+        Command::World(args) => processes::world::run(args),
     };
     match result {
         Ok(code) => code,

@@ -51,5 +51,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         monitor_wait: None,
         progress: false,
         no_progress: false,
+        distributed: Default::default(),
     })
 }

@@ -90,6 +90,9 @@ pub struct Args {
     /// Show no progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// One process per agent (`--processes` and its options).
+    #[command(flatten)]
+    pub distributed: crate::processes::LaunchArgs,
 }
 
 /// Reads a probability: a number from 0 to 1.
@@ -180,6 +183,9 @@ pub fn setup(
 
 /// Runs `grove run`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.distributed.processes {
+        return crate::processes::launch::run(&args);
+    }
     let setup = setup(
         args.task.as_deref(),
         args.scenario.as_ref(),

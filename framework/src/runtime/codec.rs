@@ -1,5 +1,6 @@
 //! The wire form of peer messages: how a [`PeerEnvelope`] becomes bytes for a transport that
-//! crosses process boundaries (the cluster transport to come), and back.
+//! crosses process boundaries (the zenoh transport, `runtime::net`), and back; and the same for
+//! the gateways' [`Frame`]s, which carry them.
 //!
 //! bincode 2 (the design card's choice) through its serde layer, with the standard
 //! configuration: compact, and every field of every message kept. bincode is no longer developed
@@ -7,6 +8,7 @@
 //! touches this file alone.
 
 use super::protocol::PeerEnvelope;
+use super::transport::Frame;
 use thiserror::Error;
 
 /// Peer message bytes that could not be decoded.
@@ -32,6 +34,38 @@ pub fn decode(bytes: &[u8]) -> Result<PeerEnvelope, DecodeError> {
         )));
     }
     Ok(envelope)
+}
+
+/// The most bytes one decoded frame may claim: a length prefix in hostile bytes cannot make
+/// the decoder allocate more than this.
+pub const MAX_FRAME_BYTES: usize = 1 << 20;
+
+/// Encodes a gateway frame (a peer message with its sequence number, or an acknowledgement)
+/// for the wire: what a transport between processes sends.
+pub fn encode_frame(frame: &Frame) -> Vec<u8> {
+    // As in `encode`: cannot fail for these types; an empty frame is refused on the far side.
+    bincode::serde::encode_to_vec(frame, bincode::config::standard()).unwrap_or_default()
+}
+
+/// Decodes a gateway frame from the wire; trailing bytes, and bytes that claim more than
+/// [`MAX_FRAME_BYTES`], are an error (never a panic, whatever the bytes).
+pub fn decode_frame(bytes: &[u8]) -> Result<Frame, DecodeError> {
+    if bytes.len() > MAX_FRAME_BYTES {
+        return Err(DecodeError(format!(
+            "{} bytes is more than a frame may have ({MAX_FRAME_BYTES})",
+            bytes.len()
+        )));
+    }
+    let config = bincode::config::standard().with_limit::<MAX_FRAME_BYTES>();
+    let (frame, used) =
+        bincode::serde::decode_from_slice(bytes, config).map_err(|e| DecodeError(e.to_string()))?;
+    if used != bytes.len() {
+        return Err(DecodeError(format!(
+            "{} bytes left over after the frame",
+            bytes.len() - used
+        )));
+    }
+    Ok(frame)
 }
 
 #[cfg(test)]
@@ -100,5 +134,62 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("left over"));
+    }
+    #[test]
+    fn frames_round_trip() {
+        let frames = vec![
+            Frame::Ack {
+                from: AgentIx(2),
+                next: 99,
+            },
+            Frame::Data {
+                from: AgentIx(1),
+                seq: 7,
+                node: NodeId(3),
+                msg: PeerMsg::Claim(Stamp {
+                    nanos: 5,
+                    agent: "robot2".into(),
+                }),
+            },
+        ];
+        for f in frames {
+            assert_eq!(decode_frame(&encode_frame(&f)).unwrap(), f);
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+        /// Fuzzing the decoder: any bytes decode to a frame or to an error, never a panic,
+        /// and what decodes encodes and decodes back to the same frame.
+        #[test]
+        fn any_bytes_decode_or_fail_cleanly(bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..96)) {
+            if let Ok(frame) = decode_frame(&bytes) {
+                proptest::prop_assert_eq!(decode_frame(&encode_frame(&frame)).unwrap(), frame);
+            }
+        }
+
+        /// A real frame with bytes flipped or cut decodes to some frame or an error, never a
+        /// panic.
+        #[test]
+        fn mangled_frames_never_panic(seq in 0u64..1_000_000, flip in 0usize..64, bit in 0u8..8, cut in 0usize..64) {
+            let frame = Frame::Data {
+                from: AgentIx(1),
+                seq,
+                node: NodeId(12),
+                msg: PeerMsg::SyncReply(PeerSnapshot {
+                    done: true,
+                    claim: Some(Stamp { nanos: seq, agent: "robot1".into() }),
+                    holding: false,
+                    proposal: None,
+                    committed: Some(2),
+                }),
+            };
+            let mut bytes = encode_frame(&frame);
+            let i = flip % bytes.len();
+            bytes[i] ^= 1 << bit;
+            let _ = decode_frame(&bytes);
+            bytes.truncate(cut % bytes.len());
+            let _ = decode_frame(&bytes);
+        }
     }
 }

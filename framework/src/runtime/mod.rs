@@ -127,9 +127,14 @@ pub use protocol::{
     AgentIx, AgentMsg, ClaimVerdict, GoalMsg, LeafMsg, NodeMsg, Offer, PeerEnvelope, PeerMsg,
     PeerSnapshot, ProposalVerdict, Stamp,
 };
-pub use record::{Listener, Recorder};
+pub use record::{Clock, Listener, Recorder};
 pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
 pub use supervise::RestartLimit;
 pub use supervisor::Stall;
-pub use team::{block_on_realtime, block_on_virtual, Fault, Member, RunError, RunReport, Team};
+pub use team::{
+    block_on_realtime, block_on_virtual, Fault, Linger, Member, RunError, RunReport, Team,
+};
 pub use transport::{Delays, Frame, Inbox, LinkFaults, LocalNetwork, PeerTransport};
+
+#[cfg(feature = "zenoh")]
+pub mod net;

@@ -20,7 +20,7 @@ use super::node::plan::PlanKind;
 use super::node::{lock, RoleState, MAX_ATTEMPTS};
 use super::protocol::{AgentIx, AgentMsg};
 use super::supervise::{RestartLimit, RestartLog};
-use super::transport::LocalNetwork;
+use super::transport::PeerTransport;
 use crate::task::{NodeId, Path};
 use crate::trace::EventKind;
 use ractor::{Actor, ActorProcessingErr, ActorRef, SupervisionEvent};
@@ -85,7 +85,8 @@ pub(crate) struct TeamEnd {
 
 pub(crate) struct TeamArgs {
     pub members: Vec<TeamMember>,
-    pub network: Arc<LocalNetwork>,
+    /// The transport: the supervisor tells it when its agents join and leave.
+    pub network: Arc<dyn PeerTransport>,
     pub schedule: Schedule,
     /// Node and agent restart limits.
     pub limits: (RestartLimit, RestartLimit),
@@ -110,8 +111,10 @@ struct Run {
 }
 
 pub(crate) struct TeamState {
+    /// The agents run in this process (every agent of the team, or one of a team spread over
+    /// processes), each knowing its index in the team.
     runs: Vec<Run>,
-    network: Arc<LocalNetwork>,
+    network: Arc<dyn PeerTransport>,
     limits: (RestartLimit, RestartLimit),
     quiet_window: Duration,
     end: mpsc::UnboundedSender<TeamEnd>,
@@ -155,13 +158,17 @@ impl Actor for TeamActor {
         };
         // The agents there from the start are all alive before any decides: none may claim
         // a leaf from a team it does not know yet.
-        let on_time: Vec<AgentIx> = (0..state.runs.len())
-            .map(|i| AgentIx(i as u16))
+        let on_time: Vec<AgentIx> = state
+            .runs
+            .iter()
+            .map(|r| r.member.ctx.ix)
             .filter(|ix| !late.contains(ix))
             .collect();
-        for &ix in &on_time {
-            state.runs[ix.0 as usize].life = Life::Living;
-            state.network.join(ix);
+        for run in &mut state.runs {
+            if !late.contains(&run.member.ctx.ix) {
+                run.life = Life::Living;
+                state.network.join(run.member.ctx.ix);
+            }
         }
         for &ix in &on_time {
             state.start(&myself, ix, false).await?;
@@ -173,7 +180,8 @@ impl Actor for TeamActor {
             after(at, &myself, TeamMsg::Kill(ix));
         }
         for (ix, node, at) in args.schedule.faults {
-            let slot = state.runs[ix.0 as usize].member.ctx.agent.clone();
+            let Some(i) = state.slot(ix) else { continue };
+            let slot = state.runs[i].member.ctx.agent.clone();
             tokio::spawn(async move {
                 tokio::time::sleep(at).await;
                 slot.tell(AgentMsg::InjectFault { node });
@@ -205,7 +213,7 @@ impl Actor for TeamActor {
     ) -> Result<(), ActorProcessingErr> {
         match msg {
             TeamMsg::RootDone(ix) => {
-                if let Some(run) = state.runs.get_mut(ix.0 as usize) {
+                if let Some(run) = state.slot(ix).map(|i| &mut state.runs[i]) {
                     run.done = true;
                 }
                 state.check_end();
@@ -214,10 +222,13 @@ impl Actor for TeamActor {
                 state.kill(ix, "killed".into());
             }
             TeamMsg::Join(ix) => {
+                let Some(i) = state.slot(ix) else {
+                    return Ok(());
+                };
                 let anyone = state.runs.iter().any(|r| r.life == Life::Living);
                 if !anyone && state.runs.iter().any(|r| r.life == Life::Dead) {
                     // Nobody is left to tell it what was done: the team died out.
-                    let name = state.runs[ix.0 as usize].member.ctx.name.clone();
+                    let name = state.runs[i].member.ctx.name.clone();
                     state.finish(
                         false,
                         Some(Stall {
@@ -228,8 +239,8 @@ impl Actor for TeamActor {
                             ),
                         }),
                     );
-                } else if state.runs[ix.0 as usize].life == Life::Waiting && !state.ended {
-                    let ctx = state.runs[ix.0 as usize].member.ctx.clone();
+                } else if state.runs[i].life == Life::Waiting && !state.ended {
+                    let ctx = state.runs[i].member.ctx.clone();
                     ctx.recorder
                         .record(&ctx.name, &Path::root(), EventKind::Joined);
                     state.start(&myself, ix, true).await?;
@@ -260,7 +271,7 @@ impl Actor for TeamActor {
             }) else {
                 return Ok(());
             };
-            let ix = AgentIx(i as u16);
+            let ix = state.runs[i].member.ctx.ix;
             let limit = state.limits.1;
             let now = tokio::time::Instant::now();
             let run = &mut state.runs[i];
@@ -296,6 +307,11 @@ fn after(at: Duration, team: &ActorRef<TeamMsg>, msg: TeamMsg) {
 }
 
 impl TeamState {
+    /// Where agent `ix` is in `runs`, when it runs in this process.
+    fn slot(&self, ix: AgentIx) -> Option<usize> {
+        self.runs.iter().position(|r| r.member.ctx.ix == ix)
+    }
+
     /// Spawns agent `ix`'s actor (its first, or a new one over its kept state).
     async fn start(
         &mut self,
@@ -303,12 +319,15 @@ impl TeamState {
         ix: AgentIx,
         late: bool,
     ) -> Result<(), ActorProcessingErr> {
-        if self.runs[ix.0 as usize].life == Life::Waiting {
+        let Some(i) = self.slot(ix) else {
+            return Ok(());
+        };
+        if self.runs[i].life == Life::Waiting {
             // Alive on the network before its actor starts: its first resync reaches its peers.
-            self.runs[ix.0 as usize].life = Life::Living;
+            self.runs[i].life = Life::Living;
             self.network.join(ix);
         }
-        let run = &mut self.runs[ix.0 as usize];
+        let run = &mut self.runs[i];
         let (agent, _) = Actor::spawn_linked(
             None,
             AgentActor,
@@ -329,7 +348,7 @@ impl TeamState {
     /// Agent `ix` dies: its peers hear of it, its actors and its arm stop, and whatever it
     /// held rests where the world puts it.
     fn kill(&mut self, ix: AgentIx, reason: String) {
-        let Some(run) = self.runs.get_mut(ix.0 as usize) else {
+        let Some(run) = self.slot(ix).map(|i| &mut self.runs[i]) else {
             return;
         };
         if run.life == Life::Dead || self.ended {

@@ -2,13 +2,14 @@
 //! what happened. Nothing here schedules: once spawned, the agents decide alone.
 
 use super::agent::{lock_agent, AgentCell, AgentCore};
+use super::behaviour::BoxFuture;
 use super::behaviour::{BehaviourBook, Body};
 use super::context::{AgentContext, AgentSlot, PanicDice};
 use super::gateway::{Gateway, LinkStats};
 use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook, Needs};
 use super::node::plan::TreePlan;
 use super::protocol::AgentIx;
-use super::record::{Listener, Recorder};
+use super::record::{Clock, Listener, Recorder};
 use super::rules::RuleBook;
 use super::supervise::RestartLimit;
 use super::supervisor::{Schedule, Stall, TeamActor, TeamArgs, TeamEnd, TeamMember};
@@ -114,6 +115,11 @@ pub struct RunReport {
     pub links: LinkStats,
 }
 
+/// What a process that runs one agent of a team spread over processes does once its agent saw
+/// the task done (`true`) or gave up, before its gateway stops: typically, wait until its peers
+/// are done too, so that its last messages reach them (see [`Team::linger`]).
+pub type Linger = Arc<dyn Fn(bool) -> BoxFuture<'static, ()> + Send + Sync>;
+
 /// A team ready to carry out tasks.
 #[derive(Clone)]
 pub struct Team {
@@ -130,6 +136,11 @@ pub struct Team {
     rto: Option<Duration>,
     limit: Duration,
     listener: Option<Listener>,
+    transport: Option<Arc<dyn PeerTransport>>,
+    local: Option<String>,
+    rejoin: bool,
+    clock: Clock,
+    linger: Option<Linger>,
 }
 
 impl Team {
@@ -150,7 +161,48 @@ impl Team {
             rto: None,
             limit: Duration::from_secs(24 * 3600),
             listener: None,
+            transport: None,
+            local: None,
+            rejoin: false,
+            clock: Clock::Runtime,
+            linger: None,
         }
+    }
+
+    /// Carries peer messages over `transport` instead of a [`LocalNetwork`] made for the run
+    /// (whose delays and link faults then do not apply). Every agent of the team must be
+    /// attached to the same network, in this process or in others.
+    pub fn transport(mut self, transport: Arc<dyn PeerTransport>) -> Team {
+        self.transport = Some(transport);
+        self
+    }
+
+    /// Runs only the member named `name` in this process: the others are its peers elsewhere,
+    /// reached through [`Team::transport`]. Every process must build the team with the same
+    /// members in the same order (an agent's index in the team names it on the wire).
+    pub fn local_member(mut self, name: impl Into<String>) -> Team {
+        self.local = Some(name.into());
+        self
+    }
+
+    /// With [`Team::local_member`]: the agent joins a team already at work (it was restarted,
+    /// or started late): it asks its peers what they know before it decides anything.
+    pub fn rejoin(mut self) -> Team {
+        self.rejoin = true;
+        self
+    }
+
+    /// How the run tells the time of its events and claim stamps (default: the runtime's
+    /// clock, virtual time when it is paused).
+    pub fn clock(mut self, clock: Clock) -> Team {
+        self.clock = clock;
+        self
+    }
+
+    /// Called once the run's end is known, before the agents stop (see [`Linger`]).
+    pub fn linger(mut self, linger: Linger) -> Team {
+        self.linger = Some(linger);
+        self
     }
 
     /// Adds a member.
@@ -468,6 +520,13 @@ impl Team {
         for (name, at) in &self.lates {
             schedule.lates.push((self.index_of(name)?, *at));
         }
+        let local = match &self.local {
+            Some(name) => Some(self.index_of(name)?),
+            None => None,
+        };
+        if let (Some(ix), true) = (local, self.rejoin) {
+            schedule.lates.push((ix, Duration::ZERO));
+        }
         let ids: HashMap<Path, NodeId> = tree
             .nodes()
             .into_iter()
@@ -487,9 +546,11 @@ impl Team {
                 }
             })?,
         );
-        let (recorder, mut events) = Recorder::new(self.listener.clone());
-        let network = LocalNetwork::new(n, self.delays, self.link_faults);
-        let transport: Arc<dyn PeerTransport> = network.clone();
+        let (recorder, mut events) = Recorder::with_clock(self.listener.clone(), self.clock);
+        let transport: Arc<dyn PeerTransport> = match &self.transport {
+            Some(t) => t.clone(),
+            None => LocalNetwork::new(n, self.delays, self.link_faults),
+        };
         let kept = kept_holds(tree, &self.rules, &self.behaviours);
         let mut holds_plan = holds::plan(tree, |path, _| kept.contains(path));
         holds_plan.needs = needs;
@@ -502,6 +563,9 @@ impl Team {
         let mut members = Vec::with_capacity(n);
         for (i, member) in self.members.iter().enumerate() {
             let ix = AgentIx(i as u16);
+            if local.is_some_and(|l| l != ix) {
+                continue;
+            }
             let slot = Arc::new(AgentSlot::default());
             let ctx = Arc::new(AgentContext {
                 ix,
@@ -529,7 +593,7 @@ impl Team {
             TeamActor,
             TeamArgs {
                 members,
-                network: network.clone(),
+                network: transport.clone(),
                 schedule,
                 limits: self.limits,
                 quiet_window: Duration::from_secs(60) + max_delay * 4 + rto * 64,
@@ -545,6 +609,9 @@ impl Team {
         let makespan = recorder.now();
         let messages = recorder.messages();
         let evaluations = recorder.evaluations();
+        if let Some(linger) = &self.linger {
+            linger(end.as_ref().is_some_and(|e| e.completed)).await;
+        }
         team.stop(None);
         let _ = handle.await;
         let mut links = LinkStats::default();

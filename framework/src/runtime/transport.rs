@@ -67,6 +67,17 @@ pub trait PeerTransport: Send + Sync + 'static {
     /// Connects agent `agent`'s inbox: frames for it, and liveness news of its peers, go there
     /// from now on.
     fn attach(&self, agent: AgentIx, inbox: Arc<dyn Inbox>);
+    /// Agent `agent`, run in this process, is alive from now on: its peers hear of it (the
+    /// team supervisor calls this before the agent's actor starts). Default: nothing (a
+    /// transport that learns who is alive by other means).
+    fn join(&self, agent: AgentIx) {
+        let _ = agent;
+    }
+    /// Agent `agent`, run in this process, is dead from now on: its peers hear of it.
+    /// Default: nothing.
+    fn leave(&self, agent: AgentIx) {
+        let _ = agent;
+    }
 }
 
 /// Random per-frame delays for a [`LocalNetwork`]: uniform in `[min, max]`, seeded.
@@ -279,5 +290,13 @@ impl PeerTransport for LocalNetwork {
         if let Some(slot) = self.members().inboxes.get_mut(agent.0 as usize) {
             *slot = Some(inbox);
         }
+    }
+
+    fn join(&self, agent: AgentIx) {
+        LocalNetwork::join(self, agent);
+    }
+
+    fn leave(&self, agent: AgentIx) {
+        LocalNetwork::leave(self, agent);
     }
 }
