@@ -189,3 +189,147 @@ fn in_process_only_options_are_refused_with_processes() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("a/b"));
 }
+
+/// Two network namespaces joined by a veth pair, removed on drop.
+struct Namespaces {
+    names: [String; 2],
+}
+
+impl Namespaces {
+    /// Creates them, or says why it cannot.
+    fn create() -> Result<Namespaces, String> {
+        let id = std::process::id() % 100_000;
+        let names = [format!("grove12a{id}"), format!("grove12b{id}")];
+        let ns = Namespaces { names };
+        let [a, b] = &ns.names;
+        let steps: Vec<Vec<String>> = vec![
+            vec!["netns".into(), "add".into(), a.clone()],
+            vec!["netns".into(), "add".into(), b.clone()],
+            format!("link add gva{id} netns {a} type veth peer name gvb{id} netns {b}")
+                .split(' ')
+                .map(String::from)
+                .collect(),
+        ];
+        for step in steps {
+            let out = Command::new("ip")
+                .args(&step)
+                .output()
+                .map_err(|e| format!("`ip` cannot run: {e}"))?;
+            if !out.status.success() {
+                return Err(format!(
+                    "`ip {}`: {}",
+                    step.join(" "),
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ));
+            }
+        }
+        for (n, dev, addr) in [
+            (a, format!("gva{id}"), "10.212.0.1/24"),
+            (b, format!("gvb{id}"), "10.212.0.2/24"),
+        ] {
+            for cmd in [
+                format!("addr add {addr} dev {dev}"),
+                format!("link set {dev} up"),
+                "link set lo up".to_string(),
+            ] {
+                let mut args = vec!["netns".to_string(), "exec".into(), n.clone(), "ip".into()];
+                args.extend(cmd.split(' ').map(String::from));
+                let ok = Command::new("ip")
+                    .args(&args)
+                    .status()
+                    .is_ok_and(|s| s.success());
+                if !ok {
+                    return Err(format!("`ip {}` failed", args.join(" ")));
+                }
+            }
+        }
+        Ok(ns)
+    }
+
+    fn command(&self, which: usize, args: &[&str]) -> Command {
+        let mut c = Command::new("ip");
+        c.args([
+            "netns",
+            "exec",
+            &self.names[which],
+            env!("CARGO_BIN_EXE_grove"),
+        ]);
+        c.args(args);
+        c
+    }
+}
+
+impl Drop for Namespaces {
+    fn drop(&mut self) {
+        for n in &self.names {
+            let _ = Command::new("ip").args(["netns", "del", n]).status();
+        }
+    }
+}
+
+#[test]
+fn a_team_across_two_network_namespaces() {
+    let ns = match Namespaces::create() {
+        Ok(ns) => ns,
+        Err(why) => {
+            eprintln!("skipped: cannot create network namespaces here ({why})");
+            return;
+        }
+    };
+    let epoch = (std::time::SystemTime::now() + std::time::Duration::from_secs(3))
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_millis()
+        .to_string();
+    let common = [
+        "--task",
+        TEA,
+        "--robots",
+        "2",
+        "--team",
+        "netns",
+        "--speed",
+        "50",
+        "--epoch-ms",
+        &epoch,
+    ];
+    let endpoint = "tcp/10.212.0.1:7447";
+    let mut world_args = vec!["world"];
+    world_args.extend_from_slice(&common);
+    world_args.extend_from_slice(&["--listen", endpoint]);
+    let mut world = ns
+        .command(0, &world_args)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("the world starts");
+    // The agents keep trying to connect until the world listens.
+    let agent = |which: usize, name: &str| {
+        let mut args = vec!["agent", "--name", name];
+        args.extend_from_slice(&common);
+        args.extend_from_slice(&["--connect", endpoint]);
+        ns.command(which, &args)
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .expect("the agent starts")
+    };
+    // robot2 is in the other namespace: its traffic crosses the veth pair.
+    let a = agent(0, "robot1");
+    let b = agent(1, "robot2");
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    let _ = world.kill();
+    let _ = world.wait();
+    assert!(
+        a.status.success() && b.status.success(),
+        "both agents finish"
+    );
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&a.stdout),
+        String::from_utf8_lossy(&b.stdout)
+    );
+    let mut trace = Trace::from_json_lines(&text);
+    trace.events.sort_by(|x, y| x.t.total_cmp(&y.t));
+    let verdict = verify::check(&parse(TEA).unwrap(), &trace);
+    assert!(verdict.is_ok(), "{verdict}\n{text}");
+    assert_eq!(agents_of(&trace).len(), 2);
+}

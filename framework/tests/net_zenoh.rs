@@ -63,6 +63,7 @@ async fn frames_and_liveliness_cross_and_strangers_are_not_heard() {
             &Endpoints {
                 listen: vec![endpoint.clone()],
                 connect: vec![],
+                ..Endpoints::default()
             },
         )
         .unwrap(),
@@ -75,6 +76,7 @@ async fn frames_and_liveliness_cross_and_strangers_are_not_heard() {
             &Endpoints {
                 listen: vec![],
                 connect: vec![endpoint.clone()],
+                ..Endpoints::default()
             },
         )
         .unwrap()
@@ -167,6 +169,7 @@ async fn an_agent_not_on_the_roster_cannot_open() {
         &Endpoints {
             listen: vec![endpoint],
             connect: vec![],
+            ..Endpoints::default()
         },
     )
     .unwrap();
@@ -176,4 +179,255 @@ async fn an_agent_not_on_the_roster_cannot_open() {
         .err()
         .expect("refused");
     assert!(err.to_string().contains("robot7"));
+}
+
+/// Writes a zenoh configuration file for the credentials test.
+fn write_config(dir: &std::path::Path, name: &str, mode: &str, auth: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    let text = format!(
+        "{{ mode: \"{mode}\", scouting: {{ multicast: {{ enabled: false }} }}, \
+         transport: {{ auth: {{ usrpwd: {{ {auth} }} }} }} }}"
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn wrong_credentials_cannot_join_the_team() {
+    let dir = std::env::temp_dir().join(format!("grove-net-zenoh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let users = dir.join("users.txt");
+    std::fs::write(&users, "robot1:tea-secret\nrobot2:tea-secret\n").unwrap();
+    let router_file = write_config(
+        &dir,
+        "router.json5",
+        "router",
+        &format!("dictionary_file: \"{}\"", users.display()),
+    );
+    let endpoint = format!("tcp/127.0.0.1:{}", port());
+    let router = engine::open(
+        config(
+            Some(&router_file),
+            &Endpoints {
+                listen: vec![endpoint.clone()],
+                connect: vec![],
+                ..Endpoints::default()
+            },
+        )
+        .unwrap(),
+    )
+    .await
+    .unwrap();
+    let client = |file: &std::path::Path| {
+        config(
+            Some(file),
+            &Endpoints {
+                listen: vec![],
+                connect: vec![endpoint.clone()],
+                ..Endpoints::default()
+            },
+        )
+        .unwrap()
+    };
+    let roster = Roster::new("tea", vec!["robot1".into(), "robot2".into()]).unwrap();
+    let good = write_config(
+        &dir,
+        "good.json5",
+        "client",
+        "user: \"robot1\", password: \"tea-secret\"",
+    );
+    let bad = write_config(
+        &dir,
+        "bad.json5",
+        "client",
+        "user: \"robot2\", password: \"guess\"",
+    );
+    let a = ZenohTransport::open(client(&good), roster.clone(), Some("robot1"))
+        .await
+        .expect("the right password joins");
+    let intruder = ZenohTransport::open(client(&bad), roster, Some("robot2")).await;
+    assert!(intruder.is_err(), "a wrong password must not connect");
+    // And robot1 never heard of a robot2.
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    assert!(!a.presence().borrow().alive.contains("robot2"));
+    a.close().await;
+    let _ = router.close().await;
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Answers every claim with a reply at once (what a peer's gateway and leaf do, minus the
+/// actors), and counts what arrives.
+struct Echo {
+    me: u16,
+    back: Mutex<Option<Arc<dyn PeerTransport>>>,
+    got: std::sync::atomic::AtomicU64,
+    replies: tokio::sync::mpsc::UnboundedSender<()>,
+}
+
+impl Inbox for Echo {
+    fn frame(&self, frame: Frame) {
+        self.got.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if let Frame::Data {
+            from,
+            seq,
+            node,
+            msg,
+        } = frame
+        {
+            match msg {
+                PeerMsg::Claim(stamp) => {
+                    if let Some(t) = self.back.lock().unwrap().as_ref() {
+                        t.send(
+                            from,
+                            Frame::Data {
+                                from: AgentIx(self.me),
+                                seq,
+                                node,
+                                msg: PeerMsg::ClaimReply {
+                                    stamp,
+                                    verdict: grove_framework::runtime::ClaimVerdict::Ack,
+                                },
+                            },
+                        );
+                    }
+                }
+                PeerMsg::ClaimReply { .. } => {
+                    let _ = self.replies.send(());
+                }
+                _ => {}
+            }
+        }
+    }
+    fn peer(&self, _: AgentIx, _: bool) {}
+}
+
+fn claim(seq: u64) -> Frame {
+    Frame::Data {
+        from: AgentIx(0),
+        seq,
+        node: NodeId(7),
+        msg: PeerMsg::Claim(grove_framework::runtime::Stamp {
+            nanos: seq,
+            agent: "robot1".into(),
+        }),
+    }
+}
+
+/// Claim round trips (claim sent to reply back) and one-way throughput over `a` to `b`.
+async fn measure(
+    label: &str,
+    a: Arc<dyn PeerTransport>,
+    b: Arc<dyn PeerTransport>,
+    ready: impl std::future::Future<Output = ()>,
+) {
+    let (tx_a, mut rx_a) = tokio::sync::mpsc::unbounded_channel();
+    let (tx_b, _rx_b) = tokio::sync::mpsc::unbounded_channel();
+    let ea = Arc::new(Echo {
+        me: 0,
+        back: Mutex::new(Some(a.clone())),
+        got: Default::default(),
+        replies: tx_a,
+    });
+    let eb = Arc::new(Echo {
+        me: 1,
+        back: Mutex::new(Some(b.clone())),
+        got: Default::default(),
+        replies: tx_b,
+    });
+    a.attach(AgentIx(0), ea.clone());
+    b.attach(AgentIx(1), eb.clone());
+    a.join(AgentIx(0));
+    b.join(AgentIx(1));
+    ready.await;
+    let mut rtts = Vec::new();
+    for i in 0..2_000u64 {
+        let t0 = std::time::Instant::now();
+        a.send(AgentIx(1), claim(i));
+        rx_a.recv().await.unwrap();
+        rtts.push(t0.elapsed().as_secs_f64() * 1e6);
+    }
+    rtts.sort_by(f64::total_cmp);
+    let n = 100_000u64;
+    let before = eb.got.load(std::sync::atomic::Ordering::Relaxed);
+    let t0 = std::time::Instant::now();
+    for i in 0..n {
+        a.send(
+            AgentIx(1),
+            Frame::Ack {
+                from: AgentIx(0),
+                next: i,
+            },
+        );
+    }
+    while eb.got.load(std::sync::atomic::Ordering::Relaxed) < before + n {
+        tokio::task::yield_now().await;
+        if t0.elapsed() > Duration::from_secs(120) {
+            break;
+        }
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "{label}: claim round trip median {:.1} µs, p99 {:.1} µs; {:.0} frames/s one way",
+        rtts[rtts.len() / 2],
+        rtts[rtts.len() * 99 / 100],
+        n as f64 / secs
+    );
+}
+
+/// `cargo test -p grove-framework --features zenoh --test net_zenoh -- --ignored --nocapture
+/// bench` (the test profile: dependencies at opt-level 2): the figures in README ("A team on
+/// two machines").
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "a benchmark: run by hand"]
+async fn bench_claim_latency_and_throughput() {
+    let local = grove_framework::runtime::LocalNetwork::new(
+        2,
+        None,
+        grove_framework::runtime::LinkFaults::default(),
+    );
+    measure("in-process LocalNetwork", local.clone(), local, async {}).await;
+    let endpoint = format!("tcp/127.0.0.1:{}", port());
+    let router = engine::open(
+        config(
+            None,
+            &Endpoints {
+                listen: vec![endpoint.clone()],
+                ..Endpoints::default()
+            },
+        )
+        .unwrap(),
+    )
+    .await
+    .unwrap();
+    let client = || {
+        config(
+            None,
+            &Endpoints {
+                connect: vec![endpoint.clone()],
+                ..Endpoints::default()
+            },
+        )
+        .unwrap()
+    };
+    let roster = Roster::new("bench", vec!["robot1".into(), "robot2".into()]).unwrap();
+    let a = ZenohTransport::open(client(), roster.clone(), Some("robot1"))
+        .await
+        .unwrap();
+    let b = ZenohTransport::open(client(), roster, Some("robot2"))
+        .await
+        .unwrap();
+    let a2 = a.clone();
+    measure(
+        "zenoh over loopback (two clients, one router)",
+        a.clone(),
+        b.clone(),
+        async move {
+            a2.wait_for(Duration::from_secs(10), |p| p.alive.len() == 2)
+                .await;
+        },
+    )
+    .await;
+    a.close().await;
+    b.close().await;
+    let _ = router.close().await;
 }

@@ -66,6 +66,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let config = args.team.zenoh(&Endpoints {
         listen: Vec::new(),
         connect,
+        connect_timeout: Some(Duration::from_secs_f64(args.wait)),
     })?;
     args.team.watch_stdin();
     let wait = Duration::from_secs_f64(args.wait);

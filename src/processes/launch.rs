@@ -6,6 +6,7 @@
 use super::merge::Merger;
 use super::{millis, TeamArgs};
 use crate::commands::run::Args;
+use crate::monitor::{self, Hub};
 use anyhow::Context;
 use grove_framework::picture;
 use grove_framework::task::{write_atomically, Path};
@@ -137,6 +138,29 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             done: false,
         });
     }
+    let monitor = match &args.monitor {
+        Some(addr) => {
+            let title = format!(
+                "grove run --processes: {} agents, seed {}, {}x wall clock",
+                roster.names().len(),
+                args.seed.unwrap_or(1),
+                args.distributed.speed
+            );
+            let hub = Arc::new(Hub::new(monitor::meta(
+                &title,
+                Some(&setup.tree),
+                roster.names(),
+            )));
+            let server = monitor::start(addr, hub.clone())?;
+            if let Some(n) = args.monitor_wait {
+                eprintln!("grove: waiting for {n} clients on /events");
+                hub.wait_for_clients(n);
+            }
+            Some((server, hub))
+        }
+        None => None,
+    };
+    let hub = monitor.as_ref().map(|(_, h)| h.clone());
     let port = free_port()?;
     let endpoint = format!("tcp/127.0.0.1:{port}");
     // The clock starts when the world is up: agents take a moment to start.
@@ -214,6 +238,11 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let mut lines: Vec<String> = Vec::new();
     let json = args.json;
     let emit = |out: Vec<String>, lines: &mut Vec<String>| {
+        if let Some(hub) = &hub {
+            for l in &out {
+                hub.push(l.clone());
+            }
+        }
         if json {
             let mut stdout = std::io::stdout().lock();
             for l in &out {
@@ -256,7 +285,8 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
                 p.killed = true;
                 p.kill();
                 let dead = Event {
-                    t: k.t,
+                    // When it really died (the launcher looks every 20 ms).
+                    t: now_t.max(k.t),
                     agent: k.name.clone(),
                     path: Path::root(),
                     kind: EventKind::Dead {
@@ -293,6 +323,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         merger.push(line, Instant::now());
     }
     emit(merger.ready(Instant::now(), true), &mut lines);
+    debug_assert!(merger.is_empty(), "every line went out");
     world.stdin = None;
     let t0 = Instant::now();
     while world.exited.is_none() && t0.elapsed() < Duration::from_secs(2) {
@@ -303,7 +334,12 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         world.kill();
     }
     let trace = Trace::from_json_lines(&lines.join("\n"));
-    finish(args, &setup.tree, &trace, &agents)
+    let code = finish(args, &setup.tree, &trace, &agents)?;
+    if let Some((server, hub)) = monitor {
+        hub.finish();
+        monitor::linger(server, args.monitor_linger)?;
+    }
+    Ok(code)
 }
 
 /// Writes the trace and diagram, prints the timeline, and says how the run ended.

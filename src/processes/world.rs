@@ -140,6 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let config = args.team.zenoh(&Endpoints {
         listen,
         connect: args.connect.clone(),
+        connect_timeout: None,
     })?;
     args.team.watch_stdin();
     let rt = super::runtime()?;

@@ -178,6 +178,9 @@ pub struct Endpoints {
     pub listen: Vec<String>,
     /// Endpoints to connect to (`tcp/192.168.1.10:7447`).
     pub connect: Vec<String>,
+    /// How long to keep trying to connect before giving up (zenoh's default for a client:
+    /// not at all).
+    pub connect_timeout: Option<std::time::Duration>,
 }
 
 /// The zenoh configuration of one process: `file` when given (a zenoh JSON5 configuration:
@@ -217,6 +220,15 @@ pub fn config(
             "connect/endpoints",
             &json_list(&endpoints.connect),
         )?;
+    }
+    if let Some(t) = endpoints.connect_timeout {
+        set(
+            &mut config,
+            "connect/timeout_ms",
+            &t.as_millis().to_string(),
+        )?;
+        set(&mut config, "connect/retry/period_init_ms", "100")?;
+        set(&mut config, "connect/retry/period_max_ms", "1000")?;
     }
     Ok(config)
 }
@@ -275,7 +287,7 @@ mod tests {
             None,
             &Endpoints {
                 listen: vec!["tcp/127.0.0.1:0".into()],
-                connect: vec![],
+                ..Endpoints::default()
             },
         )
         .unwrap();
