@@ -227,8 +227,6 @@ pub fn config(
             "connect/timeout_ms",
             &t.as_millis().to_string(),
         )?;
-        set(&mut config, "connect/retry/period_init_ms", "100")?;
-        set(&mut config, "connect/retry/period_max_ms", "1000")?;
     }
     Ok(config)
 }
