@@ -596,7 +596,13 @@ impl Team {
                 network: transport.clone(),
                 schedule,
                 limits: self.limits,
-                quiet_window: Duration::from_secs(60) + max_delay * 4 + rto * 64,
+                // One agent of a team spread over processes cannot see its peers' arms: it must
+                // not judge the team stuck from its own quiet (its time limit still applies).
+                quiet_window: if local.is_some() {
+                    self.limit
+                } else {
+                    Duration::from_secs(60) + max_delay * 4 + rto * 64
+                },
                 end: end_tx,
             },
         )
