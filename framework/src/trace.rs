@@ -104,6 +104,14 @@ pub enum EventKind {
     },
     /// The agent joined the team late (path `[]`).
     Joined,
+    /// Any other event, with its own fields: `intent`, `collision`, `say`, `hear`,
+    /// `separation`... (its JSON line is `{"t", "agent", "path", "event", ...fields}`).
+    Note {
+        /// The event's name (the `"event"` value).
+        event: String,
+        /// Its other fields.
+        fields: Map<String, Value>,
+    },
 }
 
 impl Event {
@@ -145,6 +153,14 @@ impl Event {
             }
             EventKind::Joined => {
                 m.insert("event".into(), json!("joined"));
+            }
+            EventKind::Note { event, fields } => {
+                m.insert("event".into(), json!(event));
+                for (k, v) in fields {
+                    if !matches!(k.as_str(), "t" | "agent" | "path" | "event" | "state") {
+                        m.insert(k.clone(), v.clone());
+                    }
+                }
             }
         }
         Value::Object(m)
@@ -188,7 +204,15 @@ impl Event {
                     reason: s("reason").unwrap_or_default(),
                 },
                 "joined" => EventKind::Joined,
-                _ => return None,
+                other => EventKind::Note {
+                    event: other.to_string(),
+                    fields: v
+                        .as_object()?
+                        .iter()
+                        .filter(|(k, _)| !matches!(k.as_str(), "t" | "agent" | "path" | "event"))
+                        .map(|(k, v)| (k.clone(), v.clone()))
+                        .collect(),
+                },
             }
         };
         Some(Event {

@@ -108,6 +108,23 @@ pub fn timeline_text(trace: &Trace) -> String {
                 line(&mut out, e.t, agent, format!("dies ({reason})"));
             }
             EventKind::Joined => line(&mut out, e.t, agent, "joins the team".into()),
+            EventKind::Note { event, fields } => {
+                let text = |k: &str| fields.get(k).and_then(|v| v.as_str()).unwrap_or("");
+                let said = match event.as_str() {
+                    "say" => Some(format!("says \"{}\"", text("text"))),
+                    "hear" => Some(format!("hears \"{}\"", text("text"))),
+                    "intent" => Some(format!("is seen going for {}", text("object"))),
+                    "collision" => Some(format!(
+                        "collides with {} on {}",
+                        text("with"),
+                        label(&labels)
+                    )),
+                    _ => None,
+                };
+                if let Some(said) = said {
+                    line(&mut out, e.t, agent, said);
+                }
+            }
             EventKind::Step { .. } | EventKind::Claim { .. } => {}
         }
     }

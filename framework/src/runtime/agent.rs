@@ -87,6 +87,11 @@ pub(crate) struct AgentCore {
     restarts: RestartLog,
     /// How many actors this agent has had (more than one: it was restarted).
     incarnation: u32,
+    /// An observed agent (a person's): its leaves are taken on what its observer sees, never
+    /// by a decision round.
+    observed: bool,
+    /// The observer's task, to stop it when the agent dies or the run ends.
+    observer_task: Option<AbortHandle>,
 }
 
 /// The cell holding an agent's kept state.
@@ -126,6 +131,8 @@ impl AgentCore {
             root_done: false,
             restarts: RestartLog::default(),
             incarnation: 0,
+            observed: ctx.human.is_some(),
+            observer_task: None,
         }))
     }
 
@@ -140,6 +147,9 @@ impl AgentCore {
         self.by_actor.clear();
         if behaviour_too {
             if let Some(t) = self.task.take() {
+                t.abort();
+            }
+            if let Some(t) = self.observer_task.take() {
                 t.abort();
             }
         }
@@ -171,7 +181,7 @@ impl AgentCore {
 
     /// Starts a decision round: the root asks its active subtrees for their best leaf.
     fn decide(&mut self) {
-        if self.root_done || self.nodes.is_empty() {
+        if self.root_done || self.nodes.is_empty() || self.observed {
             self.arm = Arm::Idle;
             return;
         }
@@ -288,6 +298,7 @@ impl Actor for AgentActor {
                 core.tell_all(|| NodeMsg::Resync);
             }
             core.tell(NodeId(0), NodeMsg::Activation(true));
+            super::human::start_observer(&mut core.observer_task, &state.ctx);
         }
         Ok(())
     }
@@ -353,6 +364,7 @@ impl Actor for AgentActor {
                 if let Arm::Acquiring { acq: a, leaf } = core.arm {
                     if a == acq {
                         core.tell(leaf, NodeMsg::Leaf(LeafMsg::Abandon { acq }));
+                        super::human::tell_news(&ctx, super::human::News::Lost(leaf));
                         core.refused(&ctx);
                     }
                 }
@@ -360,10 +372,15 @@ impl Actor for AgentActor {
             AgentMsg::ClaimSettled { acq, won } => {
                 if let Arm::Claiming { acq: a, leaf } = core.arm {
                     if a == acq {
-                        if won {
+                        if won && core.observed {
+                            core.futile = 0;
+                            core.arm = Arm::Working { leaf };
+                            super::human::tell_news(&ctx, super::human::News::Won(leaf));
+                        } else if won {
                             core.futile = 0;
                             perform(&mut core, &state.cell, &ctx, leaf);
                         } else {
+                            super::human::tell_news(&ctx, super::human::News::Lost(leaf));
                             core.refused(&ctx);
                         }
                     }
@@ -441,6 +458,19 @@ impl Actor for AgentActor {
             AgentMsg::PeerJoined(peer) => {
                 ctx.holds.set_present(peer, true);
                 core.tell_all(|| NodeMsg::PeerJoined(peer));
+            }
+            AgentMsg::Sighting(sighting) => sighted(&mut core, &ctx, sighting),
+            AgentMsg::Collision { leaf, with } => {
+                collision(&core, &ctx, leaf, with);
+            }
+            AgentMsg::CollisionSettled { leaf, keep } => {
+                collision_settled(&mut core, &ctx, leaf, keep);
+            }
+            AgentMsg::Withdrawn { leaf } => {
+                if core.arm == (Arm::Working { leaf }) {
+                    core.arm = Arm::Idle;
+                    core.decide();
+                }
             }
             AgentMsg::InjectFault { node } => core.tell(node, NodeMsg::Fault),
             AgentMsg::Fail => return Err("injected agent fault".into()),
@@ -631,4 +661,113 @@ async fn restart_node(
         _ => {}
     }
     Ok(())
+}
+
+/// An observed agent's observer saw its person do something: the arm's cycle follows.
+fn sighted(core: &mut AgentCore, ctx: &Arc<AgentContext>, sighting: super::human::Sighting) {
+    use super::human::{News, Sighting};
+    match sighting {
+        Sighting::Intent(leaf) => {
+            match core.arm {
+                Arm::Idle | Arm::Deciding { .. } => {}
+                Arm::Working { leaf: other } if other != leaf => {
+                    // The person went from one object to another without finishing it.
+                    core.tell(other, NodeMsg::Leaf(LeafMsg::Withdraw));
+                }
+                Arm::Working { .. } => return,
+                Arm::Acquiring { leaf: l, .. } | Arm::Claiming { leaf: l, .. } => {
+                    if l != leaf {
+                        super::human::tell_news(ctx, News::Lost(leaf));
+                    }
+                    return;
+                }
+            }
+            let Some(plan) = ctx.plan.nodes.get(leaf.0 as usize) else {
+                return;
+            };
+            if let super::node::plan::PlanKind::Leaf { leaf: l, .. } = &plan.kind {
+                let mut fields = serde_json::Map::new();
+                fields.insert("object".into(), serde_json::json!(l.object));
+                ctx.recorder.record(
+                    &ctx.name,
+                    &plan.path,
+                    EventKind::Note {
+                        event: "intent".into(),
+                        fields,
+                    },
+                );
+            }
+            core.acq += 1;
+            let acq = core.acq;
+            core.arm = Arm::Acquiring { acq, leaf };
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Start { acq }));
+        }
+        Sighting::Handling(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Handled));
+            }
+        }
+        Sighting::Finished(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(Outcome::Done)));
+                core.ended = Some((leaf, Outcome::Done));
+                core.arm = Arm::Idle;
+            }
+        }
+        Sighting::Left(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Withdraw));
+                core.arm = Arm::Idle;
+            }
+        }
+    }
+}
+
+/// A leaf this agent works on met a peer's claim: the collision judge settles it (the answer
+/// comes back as `CollisionSettled`); with no judge, or the arm elsewhere, the agent goes on.
+fn collision(core: &AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, with: String) {
+    let (Some(judge), true) = (&ctx.judge, core.arm == (Arm::Working { leaf })) else {
+        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
+        return;
+    };
+    let plan = ctx.plan.node(leaf);
+    let super::node::plan::PlanKind::Leaf { leaf: l, .. } = &plan.kind else {
+        return;
+    };
+    let call = super::human::CollisionCall {
+        robot: ctx.name.clone(),
+        with,
+        leaf: l.clone(),
+        path: plan.path.clone(),
+        scribe: super::human::Scribe::new(ctx.recorder.clone(), &ctx.name, plan.path.clone()),
+    };
+    let answer = judge.settle(call);
+    let slot = ctx.agent.clone();
+    tokio::spawn(async move {
+        let keep = answer.await;
+        slot.tell(AgentMsg::CollisionSettled { leaf, keep });
+    });
+}
+
+/// The collision on `leaf` is settled: go on, or stop — the behaviour stopped, what the
+/// gripper held let go, the arm withdrawn — and leave the leaf to the peer.
+fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, keep: bool) {
+    if keep || core.arm != (Arm::Working { leaf }) {
+        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
+        return;
+    }
+    if let Some(t) = core.task.take() {
+        t.abort();
+    }
+    ctx.body.halt();
+    core.held = false;
+    core.release = None;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
+    let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
+    tokio::spawn(async move {
+        body.withdraw().await;
+        slot.tell(AgentMsg::Withdrawn { leaf });
+    });
 }

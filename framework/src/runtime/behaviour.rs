@@ -71,6 +71,11 @@ pub trait Body: Send + Sync + 'static {
     /// The agent died or was stopped mid-motion: the arm stops where it is and lets go of what
     /// it holds (it rests where the world puts it). Called once; the default does nothing.
     fn halt(&self) {}
+    /// The arm was stopped (after a collision, the leaf left to someone else): it backs away
+    /// from where it was working, taking the time that takes. The default does nothing.
+    fn withdraw(&self) -> BoxFuture<'_, ()> {
+        Box::pin(async {})
+    }
 }
 
 /// How a behaviour ended.

@@ -77,4 +77,8 @@ pub(crate) struct AgentContext {
     pub agent: Arc<AgentSlot>,
     /// Injected node failures, if any.
     pub panics: Option<PanicDice>,
+    /// An observed agent's link to its observer (a person's agent); `None` for a robot.
+    pub human: Option<Arc<super::human::Link>>,
+    /// How this agent settles a collision on a leaf it works on; `None`: the claim is refused.
+    pub judge: Option<Arc<dyn super::human::CollisionJudge>>,
 }

@@ -107,6 +107,7 @@ pub mod codec;
 mod context;
 mod gateway;
 mod holds;
+pub mod human;
 mod ideal;
 mod node;
 mod protocol;

@@ -250,6 +250,18 @@ pub enum LeafMsg {
     HoldStarted,
     /// From the parent: the hold may end.
     ReleaseHold,
+    /// An observed agent's person has the object in hand: the won claim turns `working`.
+    Handled,
+    /// The agent's claim on this leaf ends without the leaf done and without counting as a
+    /// failure (the person left it, or the robot stopped after a collision): released to the
+    /// peers, the leaf free again.
+    Withdraw,
+    /// The collision on this leaf is settled: `keep` refuses the colliding claim (this agent
+    /// goes on); otherwise this agent withdraws and grants it.
+    Contest {
+        /// Whether this agent goes on.
+        keep: bool,
+    },
 }
 
 /// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
@@ -312,6 +324,27 @@ pub enum AgentMsg {
     PeerGone(AgentIx),
     /// From the gateway: this peer joined the team.
     PeerJoined(AgentIx),
+    /// From an observed agent's observer: what the person did.
+    Sighting(super::human::Sighting),
+    /// From a leaf at work: a peer (named `with`) went for it too; settle the collision.
+    Collision {
+        /// The leaf.
+        leaf: NodeId,
+        /// The peer's name.
+        with: String,
+    },
+    /// The collision on `leaf` is settled: `keep` when this agent goes on.
+    CollisionSettled {
+        /// The leaf.
+        leaf: NodeId,
+        /// Whether this agent goes on.
+        keep: bool,
+    },
+    /// The arm, stopped after a collision, has withdrawn from `leaf`'s object.
+    Withdrawn {
+        /// The leaf.
+        leaf: NodeId,
+    },
     /// Fault injection: make the node at `node` fail.
     InjectFault {
         /// The node.

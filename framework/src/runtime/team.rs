@@ -130,6 +130,10 @@ pub struct Team {
     rto: Option<Duration>,
     limit: Duration,
     listener: Option<Listener>,
+    /// Observed members (people), by name, with what drives them.
+    observers: HashMap<String, Arc<dyn super::human::Observer>>,
+    /// How robots settle collisions with observed members.
+    judge: Option<Arc<dyn super::human::CollisionJudge>>,
 }
 
 impl Team {
@@ -150,6 +154,8 @@ impl Team {
             rto: None,
             limit: Duration::from_secs(24 * 3600),
             listener: None,
+            observers: HashMap::new(),
+            judge: None,
         }
     }
 
@@ -160,6 +166,31 @@ impl Team {
             body,
         });
         self
+    }
+
+    /// Adds an observed member (a person): its leaves are driven by what `observer` sees it do,
+    /// never by decisions of its own (see [`super::human`]).
+    pub fn observed_member(
+        mut self,
+        name: impl Into<String>,
+        body: Arc<dyn Body>,
+        observer: Arc<dyn super::human::Observer>,
+    ) -> Team {
+        let name = name.into();
+        self.observers.insert(name.clone(), observer);
+        self.member(name, body)
+    }
+
+    /// Robots settle a collision (an observed member going for the leaf they work on) with
+    /// `judge`; without one the member's claim is refused.
+    pub fn collisions(mut self, judge: Arc<dyn super::human::CollisionJudge>) -> Team {
+        self.judge = Some(judge);
+        self
+    }
+
+    /// Whether the member named `name` is observed (a person).
+    pub fn is_observed(&self, name: &str) -> bool {
+        self.observers.contains_key(name)
     }
 
     /// Delays every peer message by a seeded random time in `[min, max]`.
@@ -515,6 +546,15 @@ impl Team {
                 panics: self
                     .node_panics
                     .map(|(p, seed)| PanicDice::new(p, seed ^ (0x51_7cc1_b727 * (i as u64 + 1)))),
+                human: self
+                    .observers
+                    .get(&member.name)
+                    .map(|o| Arc::new(super::human::Link::new(o.clone(), plan.nodes.len()))),
+                judge: if self.observers.contains_key(&member.name) {
+                    None
+                } else {
+                    self.judge.clone()
+                },
             });
             let cell: AgentCell = AgentCore::new(&ctx);
             members.push(TeamMember { ctx, cell });

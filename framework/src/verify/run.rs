@@ -239,7 +239,8 @@ impl<'a> Run<'a> {
                 | EventKind::Claim { .. }
                 | EventKind::Restarted
                 | EventKind::AgentRestarted
-                | EventKind::Joined => {}
+                | EventKind::Joined
+                | EventKind::Note { .. } => {}
             }
         }
 

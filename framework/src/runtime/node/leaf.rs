@@ -69,6 +69,12 @@ pub(crate) struct LeafState {
     pub peer_holding: BTreeSet<AgentIx>,
     /// The hold may end as soon as it holds.
     pub release_requested: bool,
+    /// An observed agent's won claim whose person has not got the object in hand yet: shown
+    /// `active`, not `working`.
+    pub reaching: bool,
+    /// A peer's claim that collided with this agent's work on the leaf, awaiting the
+    /// collision's settlement (its answer is held back until then).
+    pub contest: Option<(AgentIx, Stamp)>,
 }
 
 impl LeafState {
@@ -80,6 +86,8 @@ impl LeafState {
             peer_claims: BTreeMap::new(),
             peer_holding: BTreeSet::new(),
             release_requested: release_at_once,
+            reaching: false,
+            contest: None,
         }
     }
 
@@ -148,6 +156,108 @@ impl Node<'_> {
                         out.tell_agent(AgentMsg::ReleaseHold { leaf: out.plan.id });
                     }
                 }
+            }
+            LeafMsg::Handled => {
+                if let Some(l) = self.leaf() {
+                    if l.claim.at_work() && l.reaching {
+                        l.reaching = false;
+                        self.update();
+                    }
+                }
+            }
+            LeafMsg::Withdraw => self.withdraw(),
+            LeafMsg::Contest { keep } => self.settle_contest(keep),
+        }
+    }
+
+    /// Writes what this leaf shows into an observed agent's board.
+    pub(super) fn post_view(&self) {
+        let (RoleState::Leaf(l), Some(human)) = (&self.core.role, &self.out.ctx.human) else {
+            return;
+        };
+        human.board.set(
+            self.out.plan.id,
+            crate::runtime::human::LeafView {
+                active: self.core.active,
+                done: l.done,
+                mine: l.claim != Claim::Free,
+                peer_claimed: !l.peer_claims.is_empty() || !l.peer_holding.is_empty(),
+            },
+        );
+    }
+
+    /// The agent's claim ends without the leaf done and without a failure: released to every
+    /// peer, the leaf free again (a person left it; a robot stopped after a collision).
+    fn withdraw(&mut self) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let (stamp, was_holding) = match std::mem::replace(&mut l.claim, Claim::Free) {
+            Claim::Working { stamp } => (stamp, false),
+            Claim::Holding { stamp } => (stamp, true),
+            other => {
+                l.claim = other;
+                return;
+            }
+        };
+        l.reaching = false;
+        if was_holding {
+            out.broadcast(PeerMsg::Holding(false));
+        }
+        out.broadcast(PeerMsg::Release(stamp));
+        self.update();
+        out.wake();
+    }
+
+    /// The collision on this leaf is settled: refuse the colliding claim (`keep`), or withdraw
+    /// and grant it.
+    fn settle_contest(&mut self, keep: bool) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let Some((from, stamp)) = l.contest.take() else {
+            return;
+        };
+        if keep && l.claim.at_work() {
+            out.send(
+                from,
+                PeerMsg::ClaimReply {
+                    stamp,
+                    verdict: ClaimVerdict::Busy,
+                },
+            );
+            return;
+        }
+        self.withdraw();
+        let verdict = self.judge_claim(from, stamp.clone());
+        out.send(from, PeerMsg::ClaimReply { stamp, verdict });
+    }
+
+    /// A peer's claim reached this leaf while this agent works on it: with a collision judge,
+    /// the agent settles the collision (the answer waits); true when it was taken up so.
+    fn collide(&mut self, from: AgentIx, stamp: &Stamp) -> bool {
+        let out = self.out;
+        if out.ctx.judge.is_none() {
+            return false;
+        }
+        let Some(l) = self.leaf() else { return false };
+        if l.done || !matches!(l.claim, Claim::Working { .. }) {
+            return false;
+        }
+        match &l.contest {
+            Some((f, s)) if *f == from && s == stamp => true, // asked again: still settling
+            Some(_) => false,
+            None => {
+                l.contest = Some((from, stamp.clone()));
+                let mut fields = serde_json::Map::new();
+                fields.insert("with".into(), serde_json::json!(stamp.agent));
+                out.record(EventKind::Note {
+                    event: "collision".into(),
+                    fields,
+                });
+                out.tell_agent(AgentMsg::Collision {
+                    leaf: out.plan.id,
+                    with: stamp.agent.clone(),
+                });
+                true
             }
         }
     }
@@ -237,6 +347,7 @@ impl Node<'_> {
         }
         // A leaf deactivated meanwhile (its WHILE's holder died) is not started.
         let won = verdict == Verdict::Won && !l.done && active;
+        l.reaching = won && out.ctx.human.is_some();
         l.claim = if won {
             Claim::Working {
                 stamp: stamp.clone(),
@@ -285,10 +396,22 @@ impl Node<'_> {
                 return;
             }
         };
+        l.reaching = false;
+        // A collision still being settled: the work ended first, so its answer is the end's.
+        let contest = l.contest.take();
         match outcome {
             Outcome::Done => {
                 l.done = true;
                 out.broadcast(PeerMsg::Done);
+                if let Some((from, stamp)) = contest {
+                    out.send(
+                        from,
+                        PeerMsg::ClaimReply {
+                            stamp,
+                            verdict: ClaimVerdict::Done,
+                        },
+                    );
+                }
                 self.update();
             }
             Outcome::Failed(_) => {
@@ -297,6 +420,10 @@ impl Node<'_> {
                     out.broadcast(PeerMsg::Holding(false));
                 }
                 out.broadcast(PeerMsg::Release(stamp));
+                if let Some((from, stamp)) = contest {
+                    let verdict = self.judge_claim(from, stamp.clone());
+                    out.send(from, PeerMsg::ClaimReply { stamp, verdict });
+                }
                 // The leaf is free again: `update` tells the parent so, and then the agent must
                 // decide again: its own round, started as the behaviour ended, may have reached
                 // the parent before this status did and found nothing to take.
@@ -327,6 +454,9 @@ impl Node<'_> {
         let out = self.out;
         match msg {
             PeerMsg::Claim(stamp) => {
+                if self.collide(from, &stamp) {
+                    return;
+                }
                 let verdict = self.judge_claim(from, stamp.clone());
                 out.send(from, PeerMsg::ClaimReply { stamp, verdict });
             }

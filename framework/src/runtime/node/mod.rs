@@ -293,6 +293,7 @@ impl Node<'_> {
     /// Sends the node's status to its parent when it changed (at the root: tells the agent
     /// when the whole task is done).
     fn report(&mut self) {
+        self.post_view();
         let status = self.status();
         if self.core.reported == Some(status) {
             return;
@@ -317,7 +318,7 @@ impl Node<'_> {
         match &self.core.role {
             RoleState::Goal(g) if g.done => NodeState::Done,
             RoleState::Leaf(l) if l.done => NodeState::Done,
-            RoleState::Leaf(l) if l.claim.at_work() => NodeState::Working,
+            RoleState::Leaf(l) if l.claim.at_work() && !l.reaching => NodeState::Working,
             _ if self.core.active => NodeState::Active,
             _ => NodeState::Inactive,
         }
