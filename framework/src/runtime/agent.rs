@@ -742,6 +742,7 @@ fn collision(core: &AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, with: Stri
         scribe: super::human::Scribe::new(ctx.recorder.clone(), &ctx.name, plan.path.clone()),
     };
     let answer = judge.settle(call);
+    ctx.body.hold_still(true);
     let slot = ctx.agent.clone();
     tokio::spawn(async move {
         let keep = answer.await;
@@ -752,6 +753,7 @@ fn collision(core: &AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, with: Stri
 /// The collision on `leaf` is settled: go on, or stop — the behaviour stopped, what the
 /// gripper held let go, the arm withdrawn — and leave the leaf to the peer.
 fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, keep: bool) {
+    ctx.body.hold_still(false);
     if keep || core.arm != (Arm::Working { leaf }) {
         core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
         return;

@@ -76,6 +76,10 @@ pub trait Body: Send + Sync + 'static {
     fn withdraw(&self) -> BoxFuture<'_, ()> {
         Box::pin(async {})
     }
+    /// While `still` is true the arm stays where it is (the robot is asking a person something
+    /// about what it is doing); motions under way resume when it turns false. The default does
+    /// nothing.
+    fn hold_still(&self, _still: bool) {}
 }
 
 /// How a behaviour ended.

@@ -42,7 +42,12 @@
 //!   tree (leaf: carried out; THEN/AND/custom: all children; OR: exactly one; WHILE: both);
 //!   every agent's last state for every carried-out leaf is `done`; nobody is still working.
 //!
-//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`) state each rule's details.
+//! - **(g) collision**: a `collision` line is on a leaf its agent is working on; that agent's
+//!   next `say` asks the collision question and its next `hear` answers it, before any other
+//!   collision of its; after a `no`, the agent does not finish that leaf.
+//!
+//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`, `collision`) state each
+//! rule's details.
 //! The whole check is one pass over the trace, then work linear in the number of attempts
 //! (times the tree's depth for the subtree rules).
 //!
@@ -63,6 +68,7 @@
 //! assert!(verdict.is_ok(), "{verdict}");
 //! ```
 
+mod collision;
 mod completion;
 mod hold;
 mod leaves;
@@ -124,6 +130,7 @@ pub fn check_with(tree: &Tree, trace: &Trace, options: &Options) -> Verdict {
     then::check(&run, &mut out);
     or::check(&run, &mut out);
     whiles.check(&run, &mut out);
+    collision::check(tree, trace, &mut out);
     let complete = completion::completeness(&run);
     if options.require_completion {
         completion::check(&run, &complete, &mut out);

@@ -111,6 +111,9 @@ pub enum Rule {
     WhileHold,
     /// (f) The task completes and every agent learns every carried-out leaf.
     Completion,
+    /// (g) A collision (a person going for the leaf a robot works on) gets one dialogue, and a
+    /// "no" stops the robot.
+    Collision,
 }
 
 impl fmt::Display for Rule {
@@ -123,6 +126,7 @@ impl fmt::Display for Rule {
             Rule::OrOneBranch => "d: OR one branch",
             Rule::WhileHold => "e: WHILE hold",
             Rule::Completion => "f: completion",
+            Rule::Collision => "g: collision",
         })
     }
 }
@@ -329,6 +333,18 @@ pub enum Violation {
         /// The attempt.
         attempt: Attempt,
     },
+    /// A collision line that is wrong: on no leaf the agent works on, without its one
+    /// dialogue, or answered "no" and the robot still finished the leaf.
+    Collision {
+        /// The collision event.
+        at: Moment,
+        /// The robot.
+        agent: String,
+        /// The leaf's path.
+        path: Path,
+        /// What is wrong.
+        why: String,
+    },
 }
 
 impl Violation {
@@ -350,6 +366,7 @@ impl Violation {
                 Rule::WhileHold
             }
             Incomplete { .. } | NotLearned { .. } | StillWorking { .. } => Rule::Completion,
+            Collision { .. } => Rule::Collision,
         }
     }
 
@@ -371,6 +388,7 @@ impl Violation {
             HolderActs { action, .. } => action.start.index,
             HolderBusy { other, .. } => other.start.index,
             StillWorking { attempt } => attempt.start.index,
+            Collision { at, .. } => at.index,
             BadWhile { .. } | Incomplete { .. } | NotLearned { .. } => usize::MAX,
         }
     }
@@ -546,6 +564,12 @@ impl fmt::Display for Violation {
             StillWorking { attempt } => {
                 write!(f, "still at work when the trace ends: {attempt}")
             }
+            Collision {
+                at,
+                agent,
+                path,
+                why,
+            } => write!(f, "{agent} at {at}: collision on {path}: {why}"),
         }
     }
 }

@@ -126,6 +126,9 @@ impl Node<'_> {
     /// Whether this agent may take this leaf now: it is free, and if it is a hold, no
     /// conflicting hold is under way.
     fn takeable(&self) -> bool {
+        if self.out.ctx.human.is_some() {
+            return self.sightable();
+        }
         match &self.core.role {
             RoleState::Leaf(l) => {
                 l.free(self.core.active) && !self.out.ctx.holds.blocked(self.out.plan.id)
@@ -167,6 +170,16 @@ impl Node<'_> {
             }
             LeafMsg::Withdraw => self.withdraw(),
             LeafMsg::Contest { keep } => self.settle_contest(keep),
+        }
+    }
+
+    /// For an observed agent, whether the person may be taken to go for this leaf: it is
+    /// active, not done, and this agent is not already on it. A peer's claim does not stop a
+    /// person (they do not see it): their claim then collides with it.
+    fn sightable(&self) -> bool {
+        match &self.core.role {
+            RoleState::Leaf(l) => self.core.active && !l.done && l.claim == Claim::Free,
+            RoleState::Goal(_) => false,
         }
     }
 
