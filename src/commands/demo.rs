@@ -51,5 +51,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         monitor_wait: None,
         progress: false,
         no_progress: false,
+        person: None,
+        answers: None,
+        method: "bayes".into(),
+        stop_distance: None,
+        slow_distance: None,
     })
 }

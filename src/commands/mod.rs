@@ -9,6 +9,7 @@ pub mod learn;
 pub mod monitor;
 pub mod parse;
 pub mod run;
+pub mod run_human;
 pub mod show;
 pub mod tasks;
 pub mod teach;

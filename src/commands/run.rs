@@ -90,6 +90,22 @@ pub struct Args {
     /// Show no progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// The order a simulated person goes for objects in: a YAML/JSON list of object names (or
+    /// a map from people, `human-1`, to such lists). Without it, the nearest eligible first.
+    #[arg(long, value_name = "FILE")]
+    pub person: Option<PathBuf>,
+    /// The person's answers, one `yes` or `no` a line, used in order (then `yes`).
+    #[arg(long, value_name = "FILE")]
+    pub answers: Option<PathBuf>,
+    /// The intent recogniser watching people: bayes, dissertation or dissertation-motion.
+    #[arg(long, value_name = "NAME", default_value = "bayes")]
+    pub method: String,
+    /// Robots never move within this distance (metres) of a person's hand.
+    #[arg(long, value_name = "M", value_parser = parse_seconds)]
+    pub stop_distance: Option<f64>,
+    /// Robots slow down within this distance (metres) of a person's hand.
+    #[arg(long, value_name = "M", value_parser = parse_seconds)]
+    pub slow_distance: Option<f64>,
 }
 
 /// Reads a probability: a number from 0 to 1.
@@ -180,6 +196,9 @@ pub fn setup(
 
 /// Runs `grove run`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if super::run_human::wanted(&args)? {
+        return super::run_human::run(&args);
+    }
     let setup = setup(
         args.task.as_deref(),
         args.scenario.as_ref(),
@@ -297,7 +316,7 @@ fn execute(
 }
 
 /// One listener that calls every one of `sinks` in turn (none when there are none).
-fn fan_out(mut sinks: Vec<Listener>) -> Option<Listener> {
+pub(crate) fn fan_out(mut sinks: Vec<Listener>) -> Option<Listener> {
     match sinks.len() {
         0 => None,
         1 => sinks.pop(),

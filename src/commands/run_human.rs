@@ -1,0 +1,196 @@
+//! `grove run` with people in the team (`--robots human,baxter`, or a scenario whose team has a
+//! `profile: human`): CONTRACTS.md, "A person in the team". Each person is simulated (their hand
+//! reaches for objects) and watched by an intent recogniser (`--method`); robots keep their
+//! arms clear of hands (`--stop-distance`, `--slow-distance`) and settle collisions by asking
+//! (answers from `--answers`). After the node lines, one `separation` line per robot reports the
+//! smallest distance between its moving arm and a hand.
+
+use super::run::{fan_out, Args};
+use anyhow::Context;
+use grove_agents::human_team::{
+    has_people, read_orders, scenario_has_people, team_from_arg, HumanRun, HumanSetup,
+};
+use grove_agents::intent::Method;
+use grove_agents::Scenario;
+use grove_dialogue::ScriptedPerson;
+use grove_framework::picture;
+use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener};
+use grove_framework::task::write_atomically;
+use grove_framework::trace::Event;
+use std::io::Write;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Whether this run has people in its team.
+pub fn wanted(args: &Args) -> anyhow::Result<bool> {
+    if let Some(r) = &args.robots {
+        return Ok(has_people(r));
+    }
+    if let Some(path) = &args.scenario {
+        return Ok(scenario_has_people(&Scenario::load(path)?));
+    }
+    if args.person.is_some() {
+        anyhow::bail!("--person needs a person in the team: give --robots human,... ");
+    }
+    Ok(false)
+}
+
+fn setup(args: &Args) -> anyhow::Result<HumanSetup> {
+    let team = args.robots.as_deref().map(team_from_arg).transpose()?;
+    let metric = args.metric.into();
+    let mut setup = match &args.scenario {
+        Some(path) => {
+            let scn = Scenario::load(path)?;
+            HumanSetup::from_scenario(
+                &scn,
+                &path.display().to_string(),
+                team.as_deref(),
+                args.seed,
+                metric,
+            )?
+        }
+        None => {
+            let tree = super::read_tree(args.task.as_deref().unwrap_or_default())?;
+            let team = team.unwrap_or_default();
+            HumanSetup::generated(tree, &team, args.seed.unwrap_or(1), metric)?
+        }
+    };
+    if let Some(path) = &args.person {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading the person's order from {}", path.display()))?;
+        let orders = read_orders(&text, &path.display().to_string()).map_err(anyhow::Error::msg)?;
+        setup = setup
+            .with_orders(orders)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    }
+    setup.config.method = args
+        .method
+        .parse::<Method>()
+        .map_err(|e| anyhow::anyhow!("--method: {e}"))?;
+    if let Some(d) = args.stop_distance {
+        setup.ssm.stop = d;
+    }
+    if let Some(d) = args.slow_distance {
+        setup.ssm.slow = d;
+    }
+    setup
+        .ssm
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--stop-distance / --slow-distance: {e}"))?;
+    Ok(setup)
+}
+
+/// Runs `grove run` with people.
+pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
+    if args.monitor.is_some() {
+        anyhow::bail!(
+            "--monitor does not serve runs with people yet; use --trace and grove monitor --trace"
+        );
+    }
+    let setup = setup(args)?;
+    let person = match &args.answers {
+        Some(path) => ScriptedPerson::load(path)?,
+        None => ScriptedPerson::always_yes(),
+    };
+    let run = execute(&setup, args, Arc::new(person))?;
+    finish(&setup, &run, args)
+}
+
+fn execute(
+    setup: &HumanSetup,
+    args: &Args,
+    person: Arc<ScriptedPerson>,
+) -> anyhow::Result<HumanRun> {
+    let json = args.json;
+    let seed = args.seed.unwrap_or(1);
+    let faults = LinkFaults {
+        drop: args.drop.unwrap_or(0.0),
+        duplicate: args.duplicate.unwrap_or(0.0),
+        seed,
+    };
+    let max_delay = args.max_delay;
+    let node_panics = args.node_panics.unwrap_or(0.0);
+    let kills = args.kill.clone();
+    let lates = args.late.clone();
+    let job = async move {
+        setup
+            .run(person, |mut team| {
+                let mut sinks: Vec<Listener> = Vec::new();
+                if json {
+                    sinks.push(Arc::new(|e: &Event| {
+                        let mut out = std::io::stdout().lock();
+                        let _ = writeln!(out, "{}", e.to_json_line());
+                    }));
+                }
+                if let Some(listener) = fan_out(sinks) {
+                    team = team.listener(listener);
+                }
+                if let Some(ms) = max_delay {
+                    team = team.delays(Delays {
+                        min: Duration::ZERO,
+                        max: Duration::from_millis(ms),
+                        seed,
+                    });
+                }
+                team = team.link_faults(faults).node_panics(node_panics, seed);
+                for (name, t) in kills {
+                    team = team.kill(name, Duration::from_secs_f64(t));
+                }
+                for (name, t) in lates {
+                    team = team.late(name, Duration::from_secs_f64(t));
+                }
+                team
+            })
+            .await
+    };
+    let result = if args.realtime {
+        block_on_realtime(job)
+    } else {
+        block_on_virtual(job)
+    }
+    .context("could not start the runtime")?;
+    Ok(result?)
+}
+
+fn finish(setup: &HumanSetup, run: &HumanRun, args: &Args) -> anyhow::Result<ExitCode> {
+    let report = &run.report;
+    let separation = run.separation_events();
+    if args.json {
+        let mut out = std::io::stdout().lock();
+        for e in &separation {
+            writeln!(out, "{}", e.to_json_line())?;
+        }
+    }
+    if let Some(path) = &args.trace {
+        write_atomically(path, report.trace.to_json_lines().as_bytes())
+            .with_context(|| format!("writing the trace to {}", path.display()))?;
+    }
+    if let Some(path) = &args.diagram {
+        let svg = picture::timing_svg(&setup.tree, &report.trace);
+        write_atomically(path, svg.as_bytes())
+            .with_context(|| format!("writing the diagram to {}", path.display()))?;
+    }
+    if !args.json {
+        print!("{}", picture::timeline_text(&report.trace));
+        print!("{run}");
+        if let Some(path) = &args.diagram {
+            println!("timing diagram: {}", path.display());
+        }
+    }
+    if report.completed {
+        Ok(ExitCode::SUCCESS)
+    } else if let Some(stall) = &report.stall {
+        eprintln!(
+            "grove: the task cannot be finished (at {:.1} virtual seconds): {stall}",
+            report.makespan
+        );
+        Ok(ExitCode::FAILURE)
+    } else {
+        eprintln!(
+            "grove: the task was not finished after {:.1} virtual seconds",
+            report.makespan
+        );
+        Ok(ExitCode::FAILURE)
+    }
+}
