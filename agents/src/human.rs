@@ -5,7 +5,9 @@
 //! (section 6.1.2), when they have it in hand and when it is placed.
 //!
 //! The person goes for the eligible object nearest its hand, or the next of its given order
-//! (`--person FILE`), among the leaves its agent's copy of the tree shows active and not done
+//! (`--person FILE`; with none of the order eligible or all of it done, the nearest object
+//! nobody else is on),
+//! among the leaves its agent's copy of the tree shows active and not done
 //! (a person knows the task and sees what is done; it does not know what a robot intends, which
 //! is how collisions happen). When its agent's claim is refused — a robot said it goes on, or
 //! someone else was first — the person leaves that object until something changes and goes for
@@ -295,7 +297,7 @@ impl Life {
             skip.retain(|id, seen| self.eyes.view(*id) == *seen);
             let options = self.options(&skip);
             let targets: Vec<Target> = options.iter().map(|o| o.target.clone()).collect();
-            let Some(k) = self.person.choose(&targets) else {
+            let Some(k) = self.choose(&options, &targets) else {
                 self.go_rest().await;
                 changes.borrow_and_update();
                 let wait = Duration::from_secs_f64(self.me.config.look_every);
@@ -309,6 +311,28 @@ impl Life {
                 }
             }
         }
+    }
+
+    /// Which option the person goes for: the next of their order that is eligible, or without
+    /// an order the nearest; with an order but none of it eligible (or all of it done), the
+    /// nearest object nobody else is on (the person helps with what nobody is doing).
+    fn choose(&self, options: &[Option_], targets: &[Target]) -> Option<usize> {
+        let ordered = !self.me.order.is_empty();
+        if !ordered || !self.person.order().is_empty() {
+            if let Some(k) = self.person.choose(targets) {
+                return Some(k);
+            }
+        }
+        let order = self.person.order();
+        (0..options.len())
+            .filter(|&k| {
+                !order.contains(&options[k].leaf.object)
+                    && !self.eyes.view(options[k].id).peer_claimed
+            })
+            .min_by(|&a, &b| {
+                let d = |k: usize| (targets[k].position - self.hand.coords).norm();
+                d(a).total_cmp(&d(b))
+            })
     }
 
     /// The leaves the person may go for now, with their objects where they are.

@@ -8,7 +8,9 @@
 //! arm can close in one tick (`stop + (v_hand + v_arm)·tick`, the ISO formula's
 //! `S = S_h + S_r + C` with the tick as reaction time); nearer than that the arm waits out the
 //! tick, and within `slow − stop` beyond it the arm's speed falls linearly (to at least
-//! [`SsmConfig::min_scale`]). So while it moves, as long as hands are no faster than
+//! [`SsmConfig::min_scale`]). A step that takes the arm away from the hand is made at full
+//! speed, inside the protective separation too, as long as the hand, however it moves, stays
+//! beyond the stop distance. So while it moves, as long as hands are no faster than
 //! [`SsmConfig::hand_speed`], the arm never comes within the stop distance of a hand.
 
 use crate::body::SimBody;
@@ -18,6 +20,9 @@ use grove_framework::task::Leaf;
 use nalgebra::Point3;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
+
+/// How far (metres) an arm stopped after a collision backs away from where it was working.
+pub const WITHDRAWAL: f32 = 0.15;
 
 /// The monitor's distances and speeds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,12 +191,19 @@ impl SafeBody {
                 continue;
             }
             let guard = c.stop + (c.hand_speed + speed) * c.tick;
-            if sep < guard {
+            let mut scale = ((sep - guard) / (c.slow - c.stop)).clamp(c.min_scale, 1.0);
+            // A step away from the hand is made at full speed, even within the protective
+            // separation, as long as the hand, however it moves, stays beyond the stop
+            // distance; a step toward it, only outside the protective separation.
+            let full = distance.min(speed * c.tick);
+            let away = self.hands.nearest(&(at + left * (full / distance)));
+            if away > sep && away >= c.stop + c.hand_speed * c.tick {
+                scale = 1.0;
+            } else if sep < guard {
                 self.note(|l| l.stops += 1);
                 tokio::time::sleep(Duration::from_secs_f64(c.tick)).await;
                 continue;
             }
-            let scale = ((sep - guard) / (c.slow - c.stop)).clamp(c.min_scale, 1.0);
             if scale < 1.0 {
                 self.note(|l| l.slowed += 1);
             }
@@ -204,6 +216,15 @@ impl SafeBody {
                 l.min_moving = l.min_moving.min(sep).min(after);
                 l.min_seen = l.min_seen.min(after);
             });
+        }
+        self.wait_while_still().await;
+    }
+
+    /// While the robot holds still (asking a person), waits; a motion or grip that ends
+    /// meanwhile is not over until it may go on.
+    async fn wait_while_still(&self) {
+        while self.still.load(std::sync::atomic::Ordering::Relaxed) {
+            tokio::time::sleep(Duration::from_secs_f64(self.config.tick)).await;
         }
     }
 }
@@ -241,11 +262,20 @@ impl Body for SafeBody {
     }
 
     fn close_gripper(&self, object: &str) -> BoxFuture<'_, Result<(), BodyError>> {
-        self.inner.close_gripper(object)
+        let object = object.to_string();
+        Box::pin(async move {
+            let r = self.inner.close_gripper(&object).await;
+            self.wait_while_still().await;
+            r
+        })
     }
 
     fn open_gripper(&self) -> BoxFuture<'_, Result<(), BodyError>> {
-        self.inner.open_gripper()
+        Box::pin(async move {
+            let r = self.inner.open_gripper().await;
+            self.wait_while_still().await;
+            r
+        })
     }
 
     fn halt(&self) {
@@ -257,16 +287,23 @@ impl Body for SafeBody {
             .store(still, std::sync::atomic::Ordering::Relaxed);
     }
 
-    /// Lets go of what it holds and backs the arm off to where it started the run (its home
-    /// above its side of the table), monitored like any motion.
+    /// Lets go of what it holds and backs the arm off toward its home (above its side of the
+    /// table) by up to [`WITHDRAWAL`], monitored like any motion.
     fn withdraw(&self) -> BoxFuture<'_, ()> {
         Box::pin(async move {
-            let home = {
+            let (at, home) = {
                 let mut w = lock(&self.world);
                 w.release(self.robot);
-                w.robots[self.robot].base * Point3::new(0.25, 0.0, 0.3)
+                let r = &w.robots[self.robot];
+                (r.gripper, r.base * Point3::new(0.25, 0.0, 0.3))
             };
-            self.monitored_move(home.cast::<f64>()).await;
+            let back = home - at;
+            let to = if back.norm() <= WITHDRAWAL {
+                home
+            } else {
+                at + back * (WITHDRAWAL / back.norm())
+            };
+            self.monitored_move(to.cast::<f64>()).await;
         })
     }
 }

@@ -726,11 +726,27 @@ fn sighted(core: &mut AgentCore, ctx: &Arc<AgentContext>, sighting: super::human
 /// A leaf this agent works on met a peer's claim: the collision judge settles it (the answer
 /// comes back as `CollisionSettled`); with no judge, or the arm elsewhere, the agent goes on.
 fn collision(core: &AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, with: String) {
-    let (Some(judge), true) = (&ctx.judge, core.arm == (Arm::Working { leaf })) else {
+    // A behaviour that has just ended (its end not yet handled) leaves nothing to settle.
+    let ended = core
+        .unreported_end
+        .as_ref()
+        .is_some_and(|(l, _)| *l == leaf);
+    let (Some(judge), true, false) = (&ctx.judge, core.arm == (Arm::Working { leaf }), ended)
+    else {
         core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
         return;
     };
     let plan = ctx.plan.node(leaf);
+    let mut fields = serde_json::Map::new();
+    fields.insert("with".into(), serde_json::json!(with));
+    ctx.recorder.record(
+        &ctx.name,
+        &plan.path,
+        EventKind::Note {
+            event: "collision".into(),
+            fields,
+        },
+    );
     let super::node::plan::PlanKind::Leaf { leaf: l, .. } = &plan.kind else {
         return;
     };

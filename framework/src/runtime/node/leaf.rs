@@ -260,12 +260,6 @@ impl Node<'_> {
             Some(_) => false,
             None => {
                 l.contest = Some((from, stamp.clone()));
-                let mut fields = serde_json::Map::new();
-                fields.insert("with".into(), serde_json::json!(stamp.agent));
-                out.record(EventKind::Note {
-                    event: "collision".into(),
-                    fields,
-                });
                 out.tell_agent(AgentMsg::Collision {
                     leaf: out.plan.id,
                     with: stamp.agent.clone(),
