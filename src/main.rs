@@ -19,6 +19,8 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+// `grove run` has many flags; the command is parsed once per process.
+#[allow(clippy::large_enum_variant)]
 enum Command {
     /// Carry a task out with a team of simulated robots.
     Run(commands::run::Args),

@@ -250,7 +250,7 @@ impl Life {
             .collect();
         me.hands.set(me.index, rest);
         Life {
-            noise: ChaCha8Rng::seed_from_u64(me.seed ^ 0x7ac4_e2),
+            noise: ChaCha8Rng::seed_from_u64(me.seed ^ 0x007a_c4e2),
             me,
             eyes,
             person,
