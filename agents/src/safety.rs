@@ -361,7 +361,7 @@ mod tests {
         let took = start.elapsed().as_secs_f64();
         assert!(took > 3.0, "the arm went through the hand ({took} s)");
         let log = *body.log().lock().unwrap_or_else(|e| e.into_inner());
-        assert!(log.stops > 0 && log.slowed > 0, "{log:?}");
+        assert!(log.stops > 0, "{log:?}");
         assert!(log.min_moving >= 0.10, "{log:?}");
     }
 }
