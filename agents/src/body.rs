@@ -119,6 +119,12 @@ fn horizontal_extent(shape: &crate::shape::ObjectShape) -> f32 {
 
 impl SimBody {
     fn destination_in(&self, w: &World, leaf: &Leaf) -> Option<Point3<f32>> {
+        let spot = self.spot_in(w, leaf)?;
+        w.reaches(self.robot, &spot).then_some(spot)
+    }
+
+    /// Where `leaf`'s object goes, within this robot's reach or not.
+    fn spot_in(&self, w: &World, leaf: &Leaf) -> Option<Point3<f32>> {
         let o = w.object(&leaf.object)?;
         let half = w.objects[o].shape.height() / 2.0;
         let spot = match &leaf.target {
@@ -142,7 +148,7 @@ impl SimBody {
                 )?
             }
         };
-        w.reaches(self.robot, &spot).then_some(spot)
+        Some(spot)
     }
 }
 
@@ -178,6 +184,11 @@ impl Body for SimBody {
     fn destination(&self, leaf: &Leaf) -> Option<Point3<f32>> {
         let w = lock(&self.world);
         self.destination_in(&w, leaf)
+    }
+
+    fn belongs(&self, leaf: &Leaf) -> Option<Point3<f32>> {
+        let w = lock(&self.world);
+        self.spot_in(&w, leaf)
     }
 
     fn hold_pose(&self, object: &str) -> Option<Point3<f32>> {

@@ -298,10 +298,34 @@ impl ChaosCase {
             .collect();
         let (team, _) = crate::sim_team(setup.world.clone(), setup.weights);
         let behaviours = standard_behaviours(setup.weights);
+        // Able for sure: a positive potential, and a grasp that cannot slip (a robot whose
+        // grasp may fail can use up its attempts; the team then stops for want of luck, not
+        // for a fault of the runtime's).
+        let mut world = setup.world.clone();
+        let mut sure = |i: usize, object: &str| {
+            world
+                .object(object)
+                .is_some_and(|o| crate::grasp::success_probability(world.grasp_score(i, o)) >= 1.0)
+        };
+        let sure: Vec<Vec<bool>> = (0..robots.len())
+            .map(|i| {
+                self.tree
+                    .leaves()
+                    .iter()
+                    .map(|leaf| sure(i, &leaf.object))
+                    .collect()
+            })
+            .collect();
+        let leaves = self.tree.leaves();
         let able = |i: usize, leaf: &grove_framework::task::Leaf| {
-            team.members()
-                .get(i)
-                .is_some_and(|m| behaviours.for_leaf(leaf).potential(leaf, m.body.as_ref()) > 0.0)
+            let certain = leaves
+                .iter()
+                .position(|l| *l == leaf)
+                .is_some_and(|k| sure.get(i).is_some_and(|row| row[k]));
+            certain
+                && team.members().get(i).is_some_and(|m| {
+                    behaviours.for_leaf(leaf).potential(leaf, m.body.as_ref()) > 0.0
+                })
         };
         if !self
             .tree
@@ -311,14 +335,21 @@ impl ChaosCase {
         {
             return false;
         }
-        // Each WHILE: a survivor able to hold, and for each action leaf another able to do it.
+        // Each WHILE: a survivor able to hold, and whichever of them holds (the team picks
+        // its holder before anyone dies, and does not swap a living holder), for each action
+        // leaf another able to do it.
         whiles(&self.tree.root).into_iter().all(|(hold, action)| {
-            survivors.iter().any(|&h| {
-                able(h, &hold)
-                    && action
+            let holders: Vec<usize> = survivors
+                .iter()
+                .copied()
+                .filter(|&h| able(h, &hold))
+                .collect();
+            !holders.is_empty()
+                && holders.iter().all(|&h| {
+                    action
                         .iter()
                         .all(|leaf| survivors.iter().any(|&a| a != h && able(a, leaf)))
-            })
+                })
         })
     }
 }

@@ -18,6 +18,7 @@
 
 use super::behaviour::{Act, Failure, Outcome};
 use super::context::AgentContext;
+use super::node::plan::PlanKind;
 use super::node::{lock, CoreCell, NodeActor, NodeArgs, NodeCore, RoleState};
 use super::protocol::{AgentMsg, LeafMsg, NodeMsg};
 use super::supervise::{RestartLimit, RestartLog};
@@ -311,6 +312,7 @@ impl Actor for AgentActor {
     ) -> Result<(), ActorProcessingErr> {
         let ctx = state.ctx.clone();
         let mut core = lock_agent(&state.cell);
+        tracing::trace!(agent = %ctx.name, arm = ?core.arm, ?msg, "agent message");
         match msg {
             AgentMsg::Wake => {
                 if core.arm == Arm::Idle {
@@ -614,6 +616,13 @@ async fn restart_node(
         if *leaf == id {
             let _ = actor.cast(NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
         }
+    }
+    // An abandonment told while a leaf was down was lost with its mailbox: a leaf the arm is
+    // not acquiring or claiming hears that no acquisition of it is under way.
+    let on_it = matches!(core.arm,
+        Arm::Acquiring { leaf, .. } | Arm::Claiming { leaf, .. } if leaf == id);
+    if !on_it && matches!(plan.kind, PlanKind::Leaf { .. }) {
+        let _ = actor.cast(NodeMsg::Leaf(LeafMsg::NoAcquisition));
     }
     // A decision round or an acquisition may have lost a message in the failed mailbox:
     // start over. Claims and behaviours carry on (the node's resync repeats claims).

@@ -60,6 +60,12 @@ pub trait Body: Send + Sync + 'static {
     /// Where `leaf`'s object should be put down: next to its target in its relation, or the
     /// object's goal spot; `None` when the body cannot tell.
     fn destination(&self, leaf: &Leaf) -> Option<Point3<f32>>;
+    /// Where `leaf`'s object belongs whether or not this body can reach it: what tells a
+    /// leaf carried out by a teammate that died before saying so. By default the
+    /// [`destination`](Body::destination).
+    fn belongs(&self, leaf: &Leaf) -> Option<Point3<f32>> {
+        self.destination(leaf)
+    }
     /// Where the body holds an object while a team works on it (a HOLD behaviour).
     fn hold_pose(&self, object: &str) -> Option<Point3<f32>>;
     /// Moves the gripper (and whatever it holds) to `to`, taking the time the motion takes.

@@ -238,6 +238,9 @@ pub enum LeafMsg {
         /// The acquisition.
         acq: u64,
     },
+    /// The agent has no acquisition of this leaf under way (told to a restarted leaf): one
+    /// the leaf still keeps was given up while its mailbox was down, and the leaf is free.
+    NoAcquisition,
     /// The agent restarted while your claim for `acq` was open: tell it again how the claim
     /// was settled, if it was.
     Settled {

@@ -16,6 +16,7 @@
 
 use super::agent::{lock_agent, AgentActor, AgentArgs, AgentCell, Arm};
 use super::context::AgentContext;
+use super::node::leaf::Claim;
 use super::node::plan::PlanKind;
 use super::node::{lock, RoleState, MAX_ATTEMPTS};
 use super::protocol::{AgentIx, AgentMsg};
@@ -447,7 +448,11 @@ impl TeamState {
                 let n = lock(&core.nodes[node.id.0 as usize].cell);
                 n.active && matches!(&n.role, RoleState::Leaf(l) if !l.done)
             });
-            if !wanted {
+            // A leaf someone is at work on (a hold kept for the team) is not what is stuck.
+            let under_way = living
+                .iter()
+                .any(|r| lock_agent(&r.member.cell).arm == (Arm::Working { leaf: node.id }));
+            if !wanted || under_way {
                 continue;
             }
             let mut reasons = Vec::new();
@@ -472,13 +477,18 @@ impl TeamState {
                         } else if failures >= MAX_ATTEMPTS {
                             format!("used its {MAX_ATTEMPTS} attempts")
                         } else if behaviour.potential(leaf, ctx.body.as_ref()) <= 0.0 {
-                            "cannot reach or grasp it".to_string()
+                            unable(leaf, ctx.body.as_ref()).to_string()
                         } else if ctx.holds.blocked(node.id) {
                             "may not take this hold while another is under way".to_string()
                         } else if !n.active {
                             "has it inactive".to_string()
                         } else {
-                            "is waiting for its teammates".to_string()
+                            match &n.role {
+                                RoleState::Leaf(l) if l.claim != Claim::Free => {
+                                    format!("is stuck with its claim {}", l.claim.describe())
+                                }
+                                _ => "is waiting for its teammates".to_string(),
+                            }
                         }
                     }
                 };
@@ -495,5 +505,22 @@ impl TeamState {
             leaf: String::new(),
             why: "the team is stuck with no leaf left to take".into(),
         }
+    }
+}
+
+/// Why a body's potential for `leaf` is nil, as precisely as the body tells.
+fn unable(leaf: &crate::task::Leaf, body: &dyn super::behaviour::Body) -> &'static str {
+    match body.capability(&leaf.object) {
+        None => "does not know the object",
+        Some(c) if !c.reachable => "cannot reach it",
+        Some(c) if c.grasp_score <= 0.0 => "cannot grasp it",
+        Some(_) if leaf.target.is_some() || !leaf.is_hold() => {
+            if body.destination(leaf).is_none() {
+                "cannot reach where it goes"
+            } else {
+                "cannot reach or grasp it"
+            }
+        }
+        Some(_) => "cannot reach or grasp it",
     }
 }

@@ -111,7 +111,7 @@ impl Behaviour for PickAndPlace {
     }
 
     fn achieved(&self, leaf: &Leaf, body: &dyn Body) -> bool {
-        match (body.locate(&leaf.object), body.destination(leaf)) {
+        match (body.locate(&leaf.object), body.belongs(leaf)) {
             (Some(at), Some(to)) => (at - to).norm() <= PLACED_WITHIN,
             _ => false,
         }

@@ -126,6 +126,9 @@ impl Node<'_> {
         if *s == status {
             return;
         }
+        // A child that became available may be what a decision round just missed (its status
+        // was lost with a restarted mailbox and arrives after the round): decide again.
+        let rose = status.available && !s.available;
         *s = status;
         if exclusive && (status.done || status.claimed) {
             match g.committed {
@@ -138,6 +141,9 @@ impl Node<'_> {
             }
         }
         self.update();
+        if rose {
+            self.out.wake();
+        }
     }
 
     /// Re-derives which children are active and whether the node is done, and tells the

@@ -51,6 +51,17 @@ impl Claim {
         }
     }
 
+    /// Where the claim stands, in a few words (for a stall's diagnosis).
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Claim::Free => "free",
+            Claim::Acquiring { .. } => "acquiring its OR ancestors",
+            Claim::Claiming { .. } => "awaiting its peers' answers",
+            Claim::Working { .. } => "at work",
+            Claim::Holding { .. } => "holding",
+        }
+    }
+
     /// Whether this agent is physically on it.
     pub fn at_work(&self) -> bool {
         matches!(self, Claim::Working { .. } | Claim::Holding { .. })
@@ -134,6 +145,16 @@ impl Node<'_> {
                 if let Some(l) = self.leaf() {
                     if l.claim == (Claim::Acquiring { acq }) {
                         l.claim = Claim::Free;
+                    }
+                }
+            }
+            LeafMsg::NoAcquisition => {
+                let out = self.out;
+                if let Some(l) = self.leaf() {
+                    if matches!(l.claim, Claim::Acquiring { .. }) {
+                        l.claim = Claim::Free;
+                        self.update();
+                        out.wake();
                     }
                 }
             }

@@ -20,7 +20,7 @@
 
 pub(crate) mod ballot;
 mod goal;
-mod leaf;
+pub(crate) mod leaf;
 pub(crate) mod plan;
 mod resync;
 
@@ -34,6 +34,7 @@ use crate::task::NodeId;
 use crate::trace::{EventKind, NodeState};
 use plan::{NodePlan, PlanKind};
 use ractor::{Actor, ActorProcessingErr, ActorRef};
+use std::collections::BTreeSet;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// After this many failed attempts at one leaf, an agent leaves it to its teammates.
@@ -49,6 +50,12 @@ pub(crate) struct NodeCore {
     pub shown: Option<NodeState>,
     /// The status last sent to the parent.
     pub reported: Option<ChildStatus>,
+    /// Peers asked for a snapshot ([`PeerMsg::SyncRequest`]) that have not answered yet: if
+    /// one dies first, what it knew of this node is lost, and the world is asked instead.
+    pub unsynced: BTreeSet<AgentIx>,
+    /// A peer died before it answered that request: once every other peer has answered,
+    /// the world tells whether the leaf was carried out.
+    pub ask_world: bool,
     pub role: RoleState,
 }
 
@@ -73,6 +80,8 @@ impl NodeCore {
             active: false,
             shown: None,
             reported: None,
+            unsynced: BTreeSet::new(),
+            ask_world: false,
             role,
         }
     }
@@ -126,6 +135,7 @@ impl Actor for NodeActor {
     ) -> Result<(), ActorProcessingErr> {
         let ctx = &state.ctx;
         ctx.recorder.count_message();
+        tracing::trace!(agent = %ctx.name, node = ?ctx.plan.node(lock(&state.cell).id).path, ?msg, "node message");
         if matches!(msg, NodeMsg::Fault) {
             return Err("injected fault".into());
         }

@@ -13,7 +13,7 @@
 
 use super::leaf::Claim;
 use super::plan::PlanKind;
-use super::{Node, RoleState};
+use super::{Node, Out, RoleState};
 use crate::runtime::protocol::{AgentIx, GoalMsg, LeafMsg, NodeMsg, PeerMsg, PeerSnapshot};
 use std::collections::BTreeSet;
 
@@ -41,6 +41,19 @@ impl Node<'_> {
 
     /// Takes in a peer's snapshot as if its messages had all arrived.
     pub(super) fn reconcile(&mut self, from: AgentIx, snap: PeerSnapshot) {
+        self.core.unsynced.remove(&from);
+        self.apply_snapshot(from, snap);
+        // The last answer in after a peer died unheard: the world tells the rest.
+        if self.core.ask_world && self.core.unsynced.is_empty() {
+            self.core.ask_world = false;
+            if self.done_in_world() {
+                tracing::info!(node = %self.out.plan.path, agent = %self.out.ctx.name, "a dead peer's leaf is done in the world");
+                self.peer_done(from);
+            }
+        }
+    }
+
+    fn apply_snapshot(&mut self, from: AgentIx, snap: PeerSnapshot) {
         let out = self.out;
         match &mut self.core.role {
             RoleState::Leaf(l) => {
@@ -116,6 +129,7 @@ impl Node<'_> {
                 }
             }
         }
+        self.core.unsynced = out.ctx.gateway.live_peers().into_iter().collect();
         out.broadcast(PeerMsg::SyncRequest);
         // A peer's death told while this actor was down was lost with its mailbox.
         let live: BTreeSet<AgentIx> = out.ctx.gateway.live_peers().into_iter().collect();
@@ -150,6 +164,16 @@ impl Node<'_> {
     /// A peer died: forget it everywhere, and settle what waited for it.
     pub(super) fn peer_gone(&mut self, agent: AgentIx) {
         let out = self.out;
+        // It died before it answered this node's request for a snapshot: whatever it had
+        // done here is known only to the world, which is asked once every other peer has
+        // answered (one of them may be at work on it).
+        if self.core.unsynced.remove(&agent) {
+            self.core.ask_world = true;
+        }
+        let ask_world = self.core.ask_world && self.core.unsynced.is_empty();
+        if ask_world {
+            self.core.ask_world = false;
+        }
         match &mut self.core.role {
             RoleState::Leaf(l) => {
                 let was_on_it = l.peer_claims.remove(&agent).is_some();
@@ -158,21 +182,27 @@ impl Node<'_> {
                     Claim::Claiming { ballot, .. } => ballot.forget(agent),
                     _ => false,
                 };
-                // Only when the dead peer was the one on it: nobody else claims it, nor this
-                // agent (a live teammate placing it now also leaves it where it belongs).
-                let achieved = was_on_it
-                    && !l.done
-                    && l.peer_claims.is_empty()
-                    && l.claim.own_stamp().is_none()
-                    && match &out.plan.kind {
-                        PlanKind::Leaf {
-                            leaf, behaviour, ..
-                        } => behaviour.achieved(leaf, out.ctx.body.as_ref()),
-                        PlanKind::Goal { .. } => false,
-                    };
-                if achieved {
+                // Only when the dead peer was (or may have been) the one on it: it claimed it,
+                // or died before it answered this node's snapshot request, or before it
+                // answered this agent's own claim (its "done" may be what was lost) while
+                // every other peer let the claim through. Nobody else may claim it (a live
+                // teammate placing it now also leaves it where it belongs), and this agent
+                // must not be on it already.
+                let may_have_done = match &l.claim {
+                    Claim::Free | Claim::Acquiring { .. } => was_on_it || ask_world,
+                    Claim::Claiming { ballot, .. } => {
+                        forgot_vote && ballot.pending().next().is_none()
+                    }
+                    Claim::Working { .. } | Claim::Holding { .. } => false,
+                };
+                if may_have_done && !l.done && l.peer_claims.is_empty() && world_shows_done(out) {
                     tracing::info!(node = %out.plan.path, agent = %out.ctx.name, "a dead peer's leaf is done in the world");
-                    self.peer_done(agent);
+                    if matches!(l.claim, Claim::Claiming { .. }) {
+                        // The claim settles as lost below: the leaf is done.
+                        l.done = true;
+                    } else {
+                        self.peer_done(agent);
+                    }
                 }
                 if forgot_vote {
                     self.settle_claim();
@@ -193,6 +223,18 @@ impl Node<'_> {
                 }
             }
         }
+    }
+
+    /// Whether this leaf is not done here, nobody else is known to be on it, and the world
+    /// shows it carried out.
+    fn done_in_world(&self) -> bool {
+        let RoleState::Leaf(l) = &self.core.role else {
+            return false;
+        };
+        !l.done
+            && l.peer_claims.is_empty()
+            && l.claim.own_stamp().is_none()
+            && world_shows_done(self.out)
     }
 
     /// A peer joined: every ballot still open asks it too.
@@ -220,5 +262,15 @@ impl Node<'_> {
                 }
             }
         }
+    }
+}
+
+/// Whether the world shows `out`'s leaf's behaviour achieved.
+fn world_shows_done(out: Out<'_>) -> bool {
+    match &out.plan.kind {
+        PlanKind::Leaf {
+            leaf, behaviour, ..
+        } => behaviour.achieved(leaf, out.ctx.body.as_ref()),
+        PlanKind::Goal { .. } => false,
     }
 }
