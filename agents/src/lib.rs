@@ -17,6 +17,7 @@ pub mod disturb;
 pub mod faults;
 pub mod grasp;
 pub mod intent;
+pub mod long_table;
 pub mod profile;
 pub mod relations;
 pub mod runner;

@@ -513,7 +513,7 @@ fn free_spot(
     None
 }
 
-fn random_shape(rng: &mut ChaCha8Rng) -> ObjectShape {
+pub(crate) fn random_shape(rng: &mut ChaCha8Rng) -> ObjectShape {
     match rng.random_range(0..3) {
         0 => ObjectShape::Box {
             size: [
@@ -582,6 +582,12 @@ fn generate(
     })
 }
 
+/// `robots` spread along the long table.
+fn spread(mut robots: Vec<SimRobot>) -> Vec<SimRobot> {
+    crate::long_table::spread(&mut robots);
+    robots
+}
+
 /// A team of simulated robots for `world`: one agent per robot, the standard rules and
 /// behaviours with `weights`. Returns the team and the shared world it acts in.
 pub fn sim_team(world: World, weights: Weights) -> (Team, SharedWorld) {
@@ -645,7 +651,22 @@ impl Setup {
         metric: Metric,
     ) -> Result<Setup, ScenarioError> {
         check_task(&tree)?;
-        let world = build_world(&tree, place_robots(robots)?, &[], seed)?;
+        let placed = place_robots(robots)?;
+        // Tasks with more objects than the round table holds go on the long table, as do those
+        // the round table cannot fit, when the team's bases are the world's to choose.
+        let free_bases = robots.iter().all(|r| r.base.is_none());
+        let generated = tree.objects().iter().filter(|o| *o != ROBOT_TARGET).count();
+        let world = if free_bases && generated > crate::long_table::ROUND_TABLE_OBJECTS {
+            crate::long_table::build(&tree, spread(placed), seed)?
+        } else {
+            match build_world(&tree, placed.clone(), &[], seed) {
+                Ok(world) => world,
+                Err(ScenarioError::Object { .. }) if free_bases => {
+                    crate::long_table::build(&tree, spread(placed), seed)?
+                }
+                Err(e) => return Err(e),
+            }
+        };
         let weights = match metric {
             Metric::Grasp => Weights::default(),
             Metric::Distance => Weights {
