@@ -106,7 +106,7 @@ fn a_task_too_big_for_its_team_is_refused_with_how_many_robots_it_would_need() {
 #[test]
 fn small_tasks_keep_the_round_table() {
     let robots = robots_from_arg("3").expect("three");
-    let setup = Setup::generated(flat_places(10), &robots, 3, Metric::Grasp).expect("setup");
+    let setup = Setup::generated(flat_places(20), &robots, 3, Metric::Grasp).expect("setup");
     for o in &setup.world.objects {
         let p = o.pose.translation.vector;
         assert!(

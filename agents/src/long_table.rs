@@ -31,8 +31,10 @@ pub const SIDE_GAP: f32 = 0.25;
 pub const ROBOT_PITCH: f32 = 1.6;
 /// How far the table runs past the outermost robots, metres.
 pub const END_MARGIN: f32 = 0.7;
-/// The most generated objects the round table is asked to hold; more go on the long table.
-pub const ROUND_TABLE_OBJECTS: usize = 24;
+/// More generated objects than this go on the long table at once: the round table never holds
+/// them (about 60 spots fit on it at random, two per object). Fewer are tried on the round
+/// table first, so every task it holds keeps the world it always had.
+pub const ROUND_TABLE_OBJECTS: usize = 40;
 /// Objects the long table holds per robot, about (for the error when a team is too small).
 pub const OBJECTS_PER_ROBOT: usize = 40;
 
