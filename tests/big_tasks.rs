@@ -90,14 +90,14 @@ fn every_generated_object_of_a_big_world_is_graspable_well_by_some_robot() {
 
 #[test]
 fn a_task_too_big_for_its_team_is_refused_with_how_many_robots_it_would_need() {
-    let err = Setup::generated(
+    let Err(err) = Setup::generated(
         flat_places(400),
         &robots_from_arg("1").expect("one"),
         1,
         Metric::Grasp,
-    )
-    .err()
-    .expect("400 objects do not fit within one robot's reach");
+    ) else {
+        panic!("400 objects do not fit within one robot's reach");
+    };
     let msg = err.to_string();
     assert!(msg.contains("within reach of 1 robots"), "{msg}");
     assert!(!msg.contains('\n'), "{msg}");
@@ -119,5 +119,98 @@ fn small_tasks_keep_the_round_table() {
             "{}",
             o.name
         );
+    }
+}
+
+mod bounded_rounds {
+    //! Decision rounds that evaluate from the highest potential bound down choose exactly what
+    //! evaluating every leaf chooses, with far fewer evaluations.
+
+    use grove_framework::runtime::{
+        block_on_virtual, Act, Behaviour, BehaviourBook, Body, BoxFuture, IdealBody, Outcome, Team,
+    };
+    use grove_framework::task::{Leaf, Node, Tree};
+    use std::sync::Arc;
+    use std::time::Duration;
+
+    /// Takes a virtual second; its potential is the body's distance score, with or without
+    /// the bound the body's best capability gives.
+    struct Timed {
+        bounded: bool,
+    }
+
+    impl Behaviour for Timed {
+        fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
+            body.capability(&leaf.object)
+                .map_or(0.0, |c| c.distance_score)
+        }
+        fn potential_bound(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+            if !self.bounded {
+                return None;
+            }
+            body.best_capability(&leaf.object).map(|c| c.distance_score)
+        }
+        fn perform(&self, _act: Act) -> BoxFuture<'static, Outcome> {
+            Box::pin(async {
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                Outcome::Done
+            })
+        }
+    }
+
+    fn fitness(agent: u64, object: &str) -> f64 {
+        let n: u64 = object.trim_start_matches('o').parse().unwrap_or(0);
+        // Ties on purpose (every fifth object alike), so tie-breaks are exercised too.
+        0.1 + ((n / 5 * 7919 + agent * 104_729) % 97) as f64 / 100.0
+    }
+
+    fn run(bounded: bool, agents: u64) -> (Vec<(String, String)>, u64) {
+        let tree = Tree::new(Node::and(
+            (0..150)
+                .map(|i| Node::leaf("PLACE", &format!("o{i}")))
+                .collect(),
+        ));
+        let mut team = Team::new(
+            grove_nodes::standard_rules(),
+            BehaviourBook::new(Arc::new(Timed { bounded })),
+        );
+        for a in 0..agents {
+            team = team.member(
+                format!("robot{}", a + 1),
+                Arc::new(IdealBody::new(move |o: &str| fitness(a, o))),
+            );
+        }
+        let report = block_on_virtual(team.run(&tree))
+            .expect("runtime")
+            .expect("run");
+        assert!(report.completed);
+        assert!(grove_framework::verify::check(&tree, &report.trace).is_ok());
+        let order = report
+            .trace
+            .events
+            .iter()
+            .filter_map(|e| match &e.kind {
+                grove_framework::trace::EventKind::State { state, .. }
+                    if *state == grove_framework::trace::NodeState::Working =>
+                {
+                    Some((e.agent.clone(), format!("{:?} at {}", e.path, e.t)))
+                }
+                _ => None,
+            })
+            .collect();
+        (order, report.evaluations)
+    }
+
+    #[test]
+    fn bounds_change_no_choice_and_spare_most_evaluations() {
+        for agents in [1, 3] {
+            let (every, all_evals) = run(false, agents);
+            let (bounded, few_evals) = run(true, agents);
+            assert_eq!(every, bounded, "{agents} agents");
+            assert!(
+                few_evals * 10 < all_evals,
+                "{agents} agents: {few_evals} evaluations with bounds, {all_evals} without"
+            );
+        }
     }
 }

@@ -17,10 +17,11 @@ use std::time::{Duration, Instant};
 /// Arguments of `grove bench`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Leaves of the flat AND.
-    #[arg(long, default_value_t = 1000,
+    /// Leaves of the flat AND, comma-separated for several sizes (`1000,2000,4000,8000,10000`:
+    /// the growth of each team's wall time from the first size to the others is printed too).
+    #[arg(long, default_value = "1000", value_delimiter = ',',
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=100_000))]
-    leaves: usize,
+    leaves: Vec<usize>,
     /// Team sizes to try, comma-separated.
     #[arg(long, default_value = "1,4,10", value_delimiter = ',',
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
@@ -46,6 +47,10 @@ impl Behaviour for OneSecond {
     fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
         body.capability(&leaf.object)
             .map_or(0.0, |c| c.distance_score)
+    }
+    /// The distance score is at most the body's best for the object.
+    fn potential_bound(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+        body.best_capability(&leaf.object).map(|c| c.distance_score)
     }
     fn perform(&self, _act: Act) -> BoxFuture<'static, Outcome> {
         Box::pin(async {
@@ -121,7 +126,7 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
     let visits = report.messages + report.evaluations;
     let per_visit = wall.as_nanos() as f64 / visits.max(1) as f64;
     println!(
-        "{:<7} {:>5} {:>6} {:>7} {:>9.1} {:>9} {:>9} {:>11.0} {:>8.0} {:>9}",
+        "{:<7} {:>5} {:>6} {:>7} {:>9.1} {:>9} {:>9} {:>11.0} {:>8.0} {:>9} {:>9}",
         kind,
         tree.root.size(),
         agents,
@@ -132,6 +137,10 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
         report.messages as f64 / wall.as_secs_f64(),
         per_visit,
         peak_memory_kib().map_or("?".to_string(), |k| format!("{:.1}", k as f64 / 1024.0)),
+        peak_memory_kib().map_or("?".to_string(), |k| format!(
+            "{:.2}",
+            k as f64 / report.actors.max(1) as f64
+        )),
     );
     println!("        virtual makespan {:.0} s", report.makespan);
     Ok(())
@@ -139,12 +148,13 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
 
 /// Runs `grove bench`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let first = args.leaves.first().copied().unwrap_or(1000);
     if let Some(config) = &args.only {
-        one(config, args.leaves)?;
+        one(config, first)?;
         return Ok(ExitCode::SUCCESS);
     }
     println!(
-        "{:<7} {:>5} {:>6} {:>7} {:>9} {:>9} {:>9} {:>11} {:>8} {:>9}",
+        "{:<7} {:>5} {:>6} {:>7} {:>9} {:>9} {:>9} {:>11} {:>8} {:>9} {:>9}",
         "tree",
         "nodes",
         "agents",
@@ -154,25 +164,61 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         "evals",
         "msgs/s",
         "ns/visit",
-        "peak MiB"
+        "peak MiB",
+        "KiB/actor"
     );
     println!("(wall: spawning every actor, the whole run and stopping; a visit is a node message");
     println!(
-        " handled or a leaf potential evaluated by its parent; peak: the child process's RSS)"
+        " handled or a leaf potential evaluated by its parent; peak: the child process's RSS, also per actor)"
     );
     let exe = std::env::current_exe().context("finding the grove binary")?;
-    for kind in ["flat", "nested"] {
+    // Wall ms of the flat AND per (leaves, agents), for the growth ratios.
+    let mut walls: Vec<(usize, usize, f64)> = Vec::new();
+    let mut configs: Vec<(&str, usize)> = args.leaves.iter().map(|&n| ("flat", n)).collect();
+    // The nested tree has its own size; it runs once.
+    configs.push(("nested", first));
+    for (kind, leaves) in configs {
         for &agents in &args.agents {
             let out = Command::new(&exe)
-                .args(["bench", "--leaves", &args.leaves.to_string()])
+                .args(["bench", "--leaves", &leaves.to_string()])
                 .args(["--only", &format!("{kind}:{agents}")])
                 .output()
                 .context("running a benchmark child")?;
-            print!("{}", String::from_utf8_lossy(&out.stdout));
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            print!("{stdout}");
             if !out.status.success() {
                 eprint!("{}", String::from_utf8_lossy(&out.stderr));
             }
+            if kind == "flat" {
+                if let Some(wall) = wall_ms(&stdout) {
+                    walls.push((leaves, agents, wall));
+                }
+            }
+        }
+    }
+    if args.leaves.len() > 1 {
+        println!("growth of the flat AND's wall time from {first} leaves:");
+        for &agents in &args.agents {
+            let base = walls
+                .iter()
+                .find(|w| w.0 == first && w.1 == agents)
+                .map(|w| w.2);
+            let ratios: Vec<String> = walls
+                .iter()
+                .filter(|w| w.1 == agents && w.0 != first)
+                .map(|w| {
+                    base.map_or(format!("{}: ?", w.0), |b| {
+                        format!("{}: {:.1}x", w.0, w.2 / b.max(1e-9))
+                    })
+                })
+                .collect();
+            println!("  {agents} agents  {}", ratios.join("  "));
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The wall time (ms) in a benchmark child's line.
+fn wall_ms(line: &str) -> Option<f64> {
+    line.lines().next()?.split_whitespace().nth(4)?.parse().ok()
 }

@@ -71,6 +71,13 @@ pub trait Body: Send + Sync + 'static {
     /// The agent died or was stopped mid-motion: the arm stops where it is and lets go of what
     /// it holds (it rests where the world puts it). Called once; the default does nothing.
     fn halt(&self) {}
+    /// The best [`Body::capability`] this body could have for `object` wherever its arm is,
+    /// while the object stays where it is: the grasp score and reach as now, the distance
+    /// score as high as moving the arm could make it. `None` (the default) when the body
+    /// cannot tell; goal nodes then evaluate every leaf on `object` in every decision round.
+    fn best_capability(&self, _object: &str) -> Option<Capability> {
+        None
+    }
 }
 
 /// How a behaviour ended.
@@ -171,6 +178,16 @@ pub trait Behaviour: Send + Sync + 'static {
     fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64;
     /// Carries the leaf out with the agent's body.
     fn perform(&self, act: Act) -> BoxFuture<'static, Outcome>;
+    /// An upper bound on [`Behaviour::potential`] for `leaf` that holds whatever the agent's
+    /// arm does, for as long as the leaf's object is not moved (objects move only while a leaf
+    /// on them is worked on, which the goal nodes hear of). Goal nodes list their leaves by
+    /// these bounds and evaluate potentials from the highest bound down, stopping once no
+    /// bound left could win, so a tight bound spares evaluations and the choice is the same as
+    /// evaluating every leaf. `None` (the default): no bound, the potential is evaluated in
+    /// every round.
+    fn potential_bound(&self, _leaf: &Leaf, _body: &dyn Body) -> Option<f64> {
+        None
+    }
     /// Whether this behaviour holds an object until its WHILE releases it (HOLD).
     fn holds(&self) -> bool {
         false

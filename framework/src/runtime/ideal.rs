@@ -26,6 +26,10 @@ impl<F: Fn(&str) -> f64 + Send + Sync + 'static> Body for IdealBody<F> {
             reachable: true,
         })
     }
+    /// It is everywhere at once: its capability is the same wherever its arm is.
+    fn best_capability(&self, object: &str) -> Option<Capability> {
+        self.capability(object)
+    }
     fn locate(&self, _: &str) -> Option<Point3<f32>> {
         Some(Point3::origin())
     }

@@ -109,6 +109,7 @@ mod gateway;
 mod holds;
 mod ideal;
 mod node;
+mod offers;
 mod protocol;
 mod record;
 mod rules;

@@ -51,6 +51,13 @@ pub trait GoalRule: Send + Sync + 'static {
     fn exclusive(&self) -> bool {
         false
     }
+    /// Whether each child's activation depends on that child's status alone — active exactly
+    /// when not done — and the node is done exactly when every child is (AND). A node of such
+    /// a rule updates only the child that changed, in constant time, instead of asking
+    /// [`GoalRule::activate`] about every child; the default, `false`, always asks.
+    fn independent_children(&self) -> bool {
+        false
+    }
     /// For WHILE-like rules: when true, the node tells its HOLD child that the hold may end.
     fn release_holds(&self, _view: &GoalView<'_>) -> bool {
         false

@@ -18,4 +18,8 @@ impl GoalRule for And {
     fn done(&self, view: &GoalView<'_>) -> bool {
         view.children.iter().all(|c| c.done)
     }
+
+    fn independent_children(&self) -> bool {
+        true
+    }
 }

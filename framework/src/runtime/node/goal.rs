@@ -13,8 +13,9 @@
 //!   agent that proposed it died before everyone heard.
 
 use super::ballot::{accepts, Ballot, Reply, Verdict};
-use super::plan::PlanKind;
+use super::plan::{LeafChild, PlanKind};
 use super::{Node, RoleState};
+use crate::runtime::offers::Offers;
 use crate::runtime::protocol::{
     AgentIx, AgentMsg, GoalMsg, LeafMsg, NodeMsg, Offer, PeerMsg, ProposalVerdict, Stamp,
 };
@@ -50,6 +51,45 @@ pub(crate) struct GoalState {
     pub round: u64,
     pub waiting: usize,
     pub best: Option<Offer>,
+    /// What keeps the node's updates and rounds from walking every child (boxed: every leaf's
+    /// run state is as big as a goal's).
+    pub tally: Box<Tally>,
+}
+
+/// A goal node's bookkeeping for updates and rounds that cost O(log n) per change.
+pub(crate) struct Tally {
+    /// The leaf children that may offer themselves, by the bound on their potential.
+    pub offers: Offers,
+    /// The goal children's indices (found at the first round).
+    pub goal_children: Option<Vec<usize>>,
+    /// How many children are done, holding, claimed (kept as their statuses change).
+    pub counts: Counts,
+    /// The node's activation when the rule last decided about every child.
+    pub synced: Option<bool>,
+    /// Children whose status changed since the last update, and a mark per child listed there.
+    pub pending: Vec<usize>,
+    pub marked: Vec<bool>,
+}
+
+/// How many children are done, holding and claimed.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Counts {
+    pub done: usize,
+    pub holding: usize,
+    pub claimed: usize,
+}
+
+impl Counts {
+    fn add(&mut self, s: &ChildStatus, sign: isize) {
+        let step = |n: &mut usize, on: bool| {
+            if on {
+                *n = n.saturating_add_signed(sign);
+            }
+        };
+        step(&mut self.done, s.done);
+        step(&mut self.holding, s.holding);
+        step(&mut self.claimed, s.claimed);
+    }
 }
 
 impl GoalState {
@@ -66,16 +106,55 @@ impl GoalState {
             round: 0,
             waiting: 0,
             best: None,
+            tally: Box::new(Tally {
+                offers: Offers::new(n),
+                goal_children: None,
+                counts: Counts::default(),
+                synced: None,
+                pending: Vec::new(),
+                marked: vec![false; n],
+            }),
         }
     }
 
     pub fn status(&self) -> ChildStatus {
         ChildStatus {
             done: self.done,
-            holding: !self.done && self.status.iter().any(|s| s.holding),
+            holding: !self.done && self.tally.counts.holding > 0,
             available: false,
             failures: 0,
-            claimed: !self.done && self.status.iter().any(|s| s.claimed),
+            claimed: !self.done && self.tally.counts.claimed > 0,
+        }
+    }
+}
+
+impl GoalState {
+    /// Sets child `i`'s activation, telling it when it changed; whether it changed.
+    fn activate(&mut self, i: usize, on: bool) -> bool {
+        if self.sent[i] == on {
+            return false;
+        }
+        self.sent[i] = on;
+        if let Some(c) = &self.children[i] {
+            let _ = c.cast(NodeMsg::Activation(on));
+        }
+        true
+    }
+
+    /// Lists leaf child `i` among the offers, under its bound, when it may offer itself now
+    /// (activated, not done, not a hold that has started, available to this agent); takes it
+    /// off the list otherwise.
+    fn relist(&mut self, i: usize, leaf: &Option<LeafChild>, hold: bool, out: super::Out<'_>) {
+        let s = self.status[i];
+        match leaf {
+            Some(leaf) if self.sent[i] && !s.done && !(hold && s.holding) && s.available => {
+                let bound = leaf
+                    .behaviour
+                    .potential_bound(&leaf.leaf, out.ctx.body.as_ref())
+                    .map_or(f64::INFINITY, |b| b / f64::from(1 + s.failures));
+                self.tally.offers.list(i, leaf.id, bound);
+            }
+            _ => self.tally.offers.unlist(i),
         }
     }
 }
@@ -126,7 +205,15 @@ impl Node<'_> {
         if *s == status {
             return;
         }
+        g.tally.counts.add(s, -1);
+        g.tally.counts.add(&status, 1);
         *s = status;
+        if let Some(m) = g.tally.marked.get_mut(child) {
+            if !*m {
+                *m = true;
+                g.tally.pending.push(child);
+            }
+        }
         if exclusive && (status.done || status.claimed) {
             match g.committed {
                 Some(c) if c != child => {
@@ -141,34 +228,61 @@ impl Node<'_> {
     }
 
     /// Re-derives which children are active and whether the node is done, and tells the
-    /// children whose activation changed (and the hold child when it may end).
+    /// children whose activation changed (and the hold child when it may end). Under a rule
+    /// whose children are independent (AND), only the children that changed are looked at.
     pub(super) fn goal_update(&mut self) {
         let active = self.core.active;
-        let PlanKind::Goal { rule, holds, .. } = &self.out.plan.kind else {
+        let out = self.out;
+        let PlanKind::Goal {
+            rule,
+            holds,
+            leaves,
+        } = &out.plan.kind
+        else {
             return;
         };
         let RoleState::Goal(g) = &mut self.core.role else {
             return;
         };
+        let n = g.status.len();
+        let was_done = g.done;
+        let independent = rule.independent_children() && g.tally.synced == Some(active);
         let view = GoalView {
             children: &g.status,
             committed: g.committed,
             holds,
         };
-        g.done = rule.done(&view);
-        let mut want = vec![false; g.status.len()];
-        if active && !g.done {
-            rule.activate(&view, &mut want);
-        }
+        g.done = if independent {
+            g.tally.counts.done == n
+        } else {
+            rule.done(&view)
+        };
         let release = !g.released && rule.release_holds(&view);
-        for (i, &on) in want.iter().enumerate() {
-            if g.sent[i] != on {
-                g.sent[i] = on;
-                if let Some(c) = &g.children[i] {
-                    let _ = c.cast(NodeMsg::Activation(on));
+        let pending = std::mem::take(&mut g.tally.pending);
+        if independent && g.done == was_done {
+            for &i in &pending {
+                g.tally.marked[i] = false;
+                let on = active && !g.done && !g.status[i].done;
+                g.activate(i, on);
+                g.relist(i, &leaves[i], holds[i], out);
+            }
+        } else {
+            let mut want = vec![false; n];
+            if active && !g.done {
+                rule.activate(&view, &mut want);
+            }
+            for (i, &on) in want.iter().enumerate() {
+                let changed = g.activate(i, on);
+                if changed || g.tally.marked[i] {
+                    g.tally.marked[i] = false;
+                    g.relist(i, &leaves[i], holds[i], out);
                 }
             }
+            g.tally.synced = Some(active);
         }
+        let mut pending = pending;
+        pending.clear();
+        g.tally.pending = pending;
         if release {
             g.released = true;
             for (i, &hold) in holds.iter().enumerate() {
@@ -206,41 +320,54 @@ impl Node<'_> {
             g.round = round;
             g.best = None;
             g.waiting = 0;
-            for (i, c) in g.children.iter().enumerate() {
+            let goal_children = g.tally.goal_children.get_or_insert_with(|| {
+                leaves
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, l)| l.is_none())
+                    .map(|(i, _)| i)
+                    .collect()
+            });
+            for &i in goal_children.iter() {
                 // A hold that has started offers nothing more: from then on a WHILE's
                 // potential is its action's (algorithm 6).
                 let held = holds[i] && g.status[i].holding;
                 if !g.sent[i] || g.status[i].done || held {
                     continue;
                 }
-                match &leaves[i] {
-                    // A leaf child's potential is its behaviour's fitness for this agent now,
-                    // evaluated here on the leaf's behalf (no message) once the leaf has
-                    // reported itself available.
-                    Some(leaf) => {
-                        let s = g.status[i];
-                        if !s.available || out.ctx.holds.blocked(leaf.id) {
-                            continue;
-                        }
-                        out.ctx.recorder.count_evaluation();
-                        let potential = leaf.behaviour.potential(&leaf.leaf, out.ctx.body.as_ref())
-                            / f64::from(1 + s.failures);
-                        let offer = Offer {
-                            potential,
-                            leaf: leaf.id,
-                        };
-                        if potential > 0.0 && g.best.is_none_or(|b| offer.beats(&b)) {
-                            g.best = Some(offer);
-                        }
-                    }
-                    None => {
-                        if let Some(c) = c {
-                            g.waiting += 1;
-                            let _ = c.cast(NodeMsg::Bid { round });
-                        }
-                    }
+                if let Some(c) = &g.children[i] {
+                    g.waiting += 1;
+                    let _ = c.cast(NodeMsg::Bid { round });
                 }
             }
+            // A leaf child's potential is its behaviour's fitness for this agent now, evaluated
+            // here on the leaf's behalf (no message), from the highest bound down until no
+            // bound left could beat the best offer.
+            let mut best: Option<Offer> = None;
+            for (bound, leaf_id, i) in g.tally.offers.best_first() {
+                let could = Offer {
+                    potential: bound,
+                    leaf: leaf_id,
+                };
+                if bound <= 0.0 || best.is_some_and(|b| !could.beats(&b)) {
+                    break;
+                }
+                let Some(leaf) = &leaves[i] else { continue };
+                if out.ctx.holds.blocked(leaf.id) {
+                    continue;
+                }
+                out.ctx.recorder.count_evaluation();
+                let potential = leaf.behaviour.potential(&leaf.leaf, out.ctx.body.as_ref())
+                    / f64::from(1 + g.status[i].failures);
+                let offer = Offer {
+                    potential,
+                    leaf: leaf.id,
+                };
+                if potential > 0.0 && best.is_none_or(|b| offer.beats(&b)) {
+                    best = Some(offer);
+                }
+            }
+            g.best = best;
             if g.waiting > 0 {
                 return;
             }
