@@ -150,7 +150,7 @@ impl Body for SimBody {
     fn capability(&self, object: &str) -> Option<Capability> {
         let mut w = lock(&self.world);
         let o = w.object(object)?;
-        if w.objects[o].held_by.is_some_and(|r| r != self.robot) {
+        if w.objects[o].held_by.is_some_and(|r| r != self.robot) || w.person_holds(o) {
             return Some(Capability {
                 distance_score: 0.0,
                 grasp_score: 0.0,
@@ -198,7 +198,7 @@ impl Body for SimBody {
                     )));
                 }
                 let r = &w.robots[self.robot];
-                (to - r.gripper).norm() / r.profile.arm_speed
+                (to - r.gripper).norm() / r.profile.arm_speed * w.slowdown(self.robot)
             };
             SimBody::wait(seconds).await;
             lock(&self.world).move_gripper(self.robot, to);

@@ -413,6 +413,34 @@ impl Watch {
         })
     }
 
+    /// The behaviour reported the step event `name`: the monitors look at the end of that step
+    /// only (the runtime asks about the start of the next one when the arm is about to move,
+    /// with [`Watch::starting`]).
+    pub fn finished(
+        &mut self,
+        name: &str,
+        view: &dyn SensorView,
+    ) -> Result<Option<Raised>, StepOrderError> {
+        let Some(step) = self.next else {
+            return Err(StepOrderError::PastTheEnd(name.to_string()));
+        };
+        if step.event() != name {
+            return Err(StepOrderError::Unexpected {
+                expected: step,
+                got: name.to_string(),
+            });
+        }
+        self.next = step.next();
+        Ok(self.observe(step, Phase::Finished, view))
+    }
+
+    /// The arm is about to start the next step: the monitors look before it moves. `None`
+    /// once step 8 is done.
+    pub fn starting(&mut self, view: &dyn SensorView) -> Option<Raised> {
+        let step = self.next?;
+        self.observe(step, Phase::Starting, view)
+    }
+
     /// The person handed the object over (`robot_finish` after `unreachable`): the robot holds
     /// it and goes on from step 5, above the place position.
     pub fn handed_over(&mut self) {
@@ -463,7 +491,7 @@ impl SensorView for SimSensors {
         if w.robots.get(self.robot).and_then(|r| r.holding) == Some(o) {
             return true;
         }
-        if w.objects[o].held_by.is_some() {
+        if w.objects[o].held_by.is_some() || w.person_holds(o) {
             return false;
         }
         let at = nalgebra::Point3::from(w.objects[o].pose.translation.vector);

@@ -7,7 +7,8 @@
 //! the [`compare`]ison of allocation metrics of the dissertation's section 7.2, and [`intent`]
 //! recognition of which object a person's hand is going for (section 6.1.2). For fault
 //! recovery (chapter 5): the [`faults`] monitors over PickAndPlace's steps, and the
-//! [`disturb`]ance file saying what a simulated person does to the world.
+//! [`disturb`]ance file saying what a simulated person does to the world, and the [`recovery`]
+//! hooks that run them with a person in a team's run.
 #![warn(missing_docs)]
 
 pub mod body;
@@ -18,6 +19,7 @@ pub mod faults;
 pub mod grasp;
 pub mod intent;
 pub mod profile;
+pub mod recovery;
 pub mod relations;
 pub mod runner;
 pub mod scenario;

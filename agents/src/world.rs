@@ -75,6 +75,11 @@ pub struct World {
     /// Grasp scores per robot per object, with the object version they were computed for.
     cache: Vec<Vec<Option<(u64, f32)>>>,
     rng: ChaCha8Rng,
+    /// Objects in the simulated person's hands (chapter 5's disturbances).
+    person: std::collections::BTreeSet<usize>,
+    /// Objects the person is helping to align as they are placed: arms carrying them move
+    /// slower.
+    aligning: std::collections::BTreeSet<usize>,
 }
 
 /// The world, shared between the robots' bodies. Locked only for instants, never across a
@@ -95,6 +100,8 @@ impl World {
             robots,
             cache,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0f3a),
+            person: Default::default(),
+            aligning: Default::default(),
         }
     }
 
@@ -177,9 +184,73 @@ impl World {
         }
     }
 
+    /// The simulated person takes `object`: out of a gripper, or off the table, into their
+    /// hands, where no robot sees or reaches it.
+    pub fn person_take(&mut self, object: usize) {
+        if let Some(r) = self.objects[object].held_by.take() {
+            self.robots[r].holding = None;
+        }
+        self.person.insert(object);
+        self.objects[object].version += 1;
+    }
+
+    /// Whether `object` is in the person's hands.
+    pub fn person_holds(&self, object: usize) -> bool {
+        self.person.contains(&object)
+    }
+
+    /// The person puts `object` down at `at`, upright (out of their hands, or out of a robot's
+    /// gripper).
+    pub fn person_put(&mut self, object: usize, at: Point3<f32>) {
+        self.person.remove(&object);
+        if let Some(r) = self.objects[object].held_by.take() {
+            self.robots[r].holding = None;
+        }
+        let obj = &mut self.objects[object];
+        obj.pose = Isometry3::from_parts(Translation3::from(at.coords), UnitQuaternion::identity());
+        obj.version += 1;
+    }
+
+    /// The person hands `object` to `robot`: it is in the robot's gripper, where the gripper
+    /// is.
+    pub fn hand_over(&mut self, object: usize, robot: usize) {
+        self.person.remove(&object);
+        if let Some(r) = self.objects[object].held_by.take() {
+            self.robots[r].holding = None;
+        }
+        if let Some(o) = self.robots[robot].holding.take() {
+            self.objects[o].held_by = None;
+        }
+        let at = self.robots[robot].gripper;
+        let obj = &mut self.objects[object];
+        obj.pose.translation = Translation3::from(at.coords);
+        obj.held_by = Some(robot);
+        obj.version += 1;
+        self.robots[robot].holding = Some(object);
+    }
+
+    /// The person helps align `object` as it is placed (`on`), or stops (`!on`).
+    pub fn set_aligning(&mut self, object: usize, on: bool) {
+        if on {
+            self.aligning.insert(object);
+        } else {
+            self.aligning.remove(&object);
+        }
+    }
+
+    /// How much slower `robot`'s arm moves now: twice as slow while the person aligns what it
+    /// carries, else 1.
+    pub fn slowdown(&self, robot: usize) -> f32 {
+        match self.robots[robot].holding {
+            Some(o) if self.aligning.contains(&o) => 2.0,
+            _ => 1.0,
+        }
+    }
+
     /// Opens `robot`'s gripper: what it held rests where it is, upright.
     pub fn release(&mut self, robot: usize) {
         if let Some(o) = self.robots[robot].holding.take() {
+            self.aligning.remove(&o);
             let obj = &mut self.objects[o];
             obj.held_by = None;
             obj.pose.rotation = UnitQuaternion::identity();

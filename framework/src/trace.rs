@@ -104,6 +104,28 @@ pub enum EventKind {
     },
     /// The agent joined the team late (path `[]`).
     Joined,
+    /// A fault monitor raised an issue on the leaf being worked on (`missed`, `dropped`,
+    /// `unreachable`, `positioning`): the leaf pauses until a resolution comes.
+    Issue {
+        /// The issue's name.
+        issue: String,
+    },
+    /// The dialogue about the leaf's issue settled how it gets finished (`robot_retry`,
+    /// `human_finish`, `robot_finish`, `collab_finish`).
+    Resolution {
+        /// The resolution's name.
+        resolution: String,
+    },
+    /// The agent said a line to its person (path `[]`, not written in JSON).
+    Say {
+        /// What it said.
+        text: String,
+    },
+    /// The agent heard its person answer (path `[]`, not written in JSON).
+    Hear {
+        /// What it heard (`yes` or `no`).
+        text: String,
+    },
 }
 
 impl Event {
@@ -112,7 +134,10 @@ impl Event {
         let mut m = Map::new();
         m.insert("t".into(), json!(round_time(self.t)));
         m.insert("agent".into(), json!(self.agent));
-        m.insert("path".into(), json!(self.path.0));
+        // A dialogue line belongs to the agent, not to a node: no path (CONTRACTS.md).
+        if !matches!(self.kind, EventKind::Say { .. } | EventKind::Hear { .. }) {
+            m.insert("path".into(), json!(self.path.0));
+        }
         match &self.kind {
             EventKind::State { node, state } => {
                 m.insert("node".into(), json!(node));
@@ -146,6 +171,22 @@ impl Event {
             EventKind::Joined => {
                 m.insert("event".into(), json!("joined"));
             }
+            EventKind::Issue { issue } => {
+                m.insert("event".into(), json!("issue"));
+                m.insert("issue".into(), json!(issue));
+            }
+            EventKind::Resolution { resolution } => {
+                m.insert("event".into(), json!("resolution"));
+                m.insert("resolution".into(), json!(resolution));
+            }
+            EventKind::Say { text } => {
+                m.insert("event".into(), json!("say"));
+                m.insert("text".into(), json!(text));
+            }
+            EventKind::Hear { text } => {
+                m.insert("event".into(), json!("hear"));
+                m.insert("text".into(), json!(text));
+            }
         }
         Value::Object(m)
     }
@@ -159,13 +200,17 @@ impl Event {
     pub fn from_json(v: &Value) -> Option<Event> {
         let t = v.get("t")?.as_f64()?;
         let agent = v.get("agent")?.as_str()?.to_string();
-        let path = Path(
-            v.get("path")?
-                .as_array()?
-                .iter()
-                .map(|x| x.as_u64().map(|n| n as usize))
-                .collect::<Option<Vec<_>>>()?,
-        );
+        let dialogue = matches!(v.get("event").and_then(Value::as_str), Some("say" | "hear"));
+        let path = match v.get("path") {
+            None if dialogue => Path::root(),
+            path => Path(
+                path?
+                    .as_array()?
+                    .iter()
+                    .map(|x| x.as_u64().map(|n| n as usize))
+                    .collect::<Option<Vec<_>>>()?,
+            ),
+        };
         let kind = if let Some(state) = v.get("state") {
             EventKind::State {
                 node: v.get("node")?.as_str()?.to_string(),
@@ -188,6 +233,12 @@ impl Event {
                     reason: s("reason").unwrap_or_default(),
                 },
                 "joined" => EventKind::Joined,
+                "issue" => EventKind::Issue { issue: s("issue")? },
+                "resolution" => EventKind::Resolution {
+                    resolution: s("resolution")?,
+                },
+                "say" => EventKind::Say { text: s("text")? },
+                "hear" => EventKind::Hear { text: s("text")? },
                 _ => return None,
             }
         };

@@ -51,5 +51,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         monitor_wait: None,
         progress: false,
         no_progress: false,
+        disturb: None,
+        answers: None,
+        human: None,
     })
 }

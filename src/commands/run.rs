@@ -3,7 +3,10 @@
 use crate::monitor::{self, Hub};
 use crate::progress;
 use anyhow::Context;
+use grove_agents::disturb::Disturbances;
+use grove_agents::recovery::run_disturbed;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
+use grove_dialogue::person::{Face, Person, TerminalPerson};
 use grove_framework::picture;
 use grove_framework::runtime::{
     block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener, RunReport,
@@ -90,6 +93,52 @@ pub struct Args {
     /// Show no progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// What a simulated person does to the world (YAML/JSON list of `{object, step, do}`:
+    /// `take`, `out_of_reach`, `needs_help`); the robots watch for faults and talk them over.
+    #[arg(long, value_name = "FILE")]
+    pub disturb: Option<PathBuf>,
+    /// The person's answers for fault recovery, one `yes` or `no` a line, used in order (then
+    /// `yes` to everything).
+    #[arg(long, value_name = "FILE")]
+    pub answers: Option<PathBuf>,
+    /// Who answers the robots: `scripted` (the answers file, the default) or `terminal` (the
+    /// robot's lines printed, yes/no read from the keyboard).
+    #[arg(long, value_name = "FACE", value_parser = face)]
+    pub human: Option<Face>,
+}
+
+/// Reads `--human`: `scripted` or `terminal`.
+pub fn face(s: &str) -> Result<Face, String> {
+    s.parse()
+}
+
+/// The person and the disturbances of a run with fault recovery (`--disturb`, `--answers`,
+/// `--human`); `None` when none of them was given.
+fn recovery(args: &Args, setup: &Setup) -> anyhow::Result<Option<(Disturbances, Arc<dyn Person>)>> {
+    if args.disturb.is_none() && args.answers.is_none() && args.human.is_none() {
+        return Ok(None);
+    }
+    let disturbances = match &args.disturb {
+        Some(path) => {
+            let d = Disturbances::load(path)?;
+            d.check_objects(&path.display().to_string(), |o| {
+                setup.world.object(o).is_some()
+            })?;
+            d
+        }
+        None => Disturbances::none(),
+    };
+    let face = args.human.unwrap_or_default();
+    let person: Arc<dyn Person> = match (face, args.json, &args.answers) {
+        // With --json standard output is JSON lines alone: the robot speaks on standard error.
+        (Face::Terminal, true, None) => Arc::new(TerminalPerson::new(
+            std::io::BufReader::new(std::io::stdin()),
+            std::io::stderr(),
+            "the terminal",
+        )),
+        (face, _, answers) => face.person(answers.as_deref())?,
+    };
+    Ok(Some((disturbances, person)))
 }
 
 /// Reads a probability: a number from 0 to 1.
@@ -249,42 +298,47 @@ fn execute(
     let node_panics = args.node_panics.unwrap_or(0.0);
     let kills = args.kill.clone();
     let lates = args.late.clone();
+    let recovery = recovery(args, setup)?;
     let job = async move {
-        setup
-            .run(|mut team| {
-                let mut sinks: Vec<Listener> = Vec::new();
-                if json {
-                    sinks.push(Arc::new(|e: &Event| {
-                        let mut out = std::io::stdout().lock();
-                        let _ = writeln!(out, "{}", e.to_json_line());
-                    }));
-                }
-                if let Some(hub) = hub {
-                    sinks.push(Arc::new(move |e: &Event| hub.push(e.to_json_line())));
-                }
-                if let Some(bar) = bar {
-                    sinks.push(bar.listener());
-                }
-                if let Some(listener) = fan_out(sinks) {
-                    team = team.listener(listener);
-                }
-                if let Some(ms) = max_delay {
-                    team = team.delays(Delays {
-                        min: Duration::ZERO,
-                        max: Duration::from_millis(ms),
-                        seed,
-                    });
-                }
-                team = team.link_faults(faults).node_panics(node_panics, seed);
-                for (name, t) in kills {
-                    team = team.kill(name, Duration::from_secs_f64(t));
-                }
-                for (name, t) in lates {
-                    team = team.late(name, Duration::from_secs_f64(t));
-                }
-                team
-            })
-            .await
+        let configure = |mut team: grove_framework::runtime::Team| {
+            let mut sinks: Vec<Listener> = Vec::new();
+            if json {
+                sinks.push(Arc::new(|e: &Event| {
+                    let mut out = std::io::stdout().lock();
+                    let _ = writeln!(out, "{}", e.to_json_line());
+                }));
+            }
+            if let Some(hub) = hub {
+                sinks.push(Arc::new(move |e: &Event| hub.push(e.to_json_line())));
+            }
+            if let Some(bar) = bar {
+                sinks.push(bar.listener());
+            }
+            if let Some(listener) = fan_out(sinks) {
+                team = team.listener(listener);
+            }
+            if let Some(ms) = max_delay {
+                team = team.delays(Delays {
+                    min: Duration::ZERO,
+                    max: Duration::from_millis(ms),
+                    seed,
+                });
+            }
+            team = team.link_faults(faults).node_panics(node_panics, seed);
+            for (name, t) in kills {
+                team = team.kill(name, Duration::from_secs_f64(t));
+            }
+            for (name, t) in lates {
+                team = team.late(name, Duration::from_secs_f64(t));
+            }
+            team
+        };
+        match recovery {
+            Some((disturbances, person)) => {
+                run_disturbed(setup, &disturbances, person, configure).await
+            }
+            None => setup.run(configure).await,
+        }
     };
     let result = if args.realtime {
         block_on_realtime(job)

@@ -108,6 +108,22 @@ pub fn timeline_text(trace: &Trace) -> String {
                 line(&mut out, e.t, agent, format!("dies ({reason})"));
             }
             EventKind::Joined => line(&mut out, e.t, agent, "joins the team".into()),
+            EventKind::Issue { issue } => {
+                line(
+                    &mut out,
+                    e.t,
+                    agent,
+                    format!("issue {issue} on {}", label(&labels)),
+                );
+            }
+            EventKind::Resolution { resolution } => line(
+                &mut out,
+                e.t,
+                agent,
+                format!("resolution {resolution} for {}", label(&labels)),
+            ),
+            EventKind::Say { text } => line(&mut out, e.t, agent, format!("says \"{text}\"")),
+            EventKind::Hear { text } => line(&mut out, e.t, agent, format!("hears \"{text}\"")),
             EventKind::Step { .. } | EventKind::Claim { .. } => {}
         }
     }

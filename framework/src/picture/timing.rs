@@ -134,6 +134,14 @@ pub fn timing_svg(tree: &Tree, trace: &Trace) -> String {
                     format!("behaviour failed: {reason}")
                 },
             }),
+            EventKind::Issue { issue } => row.marks.push(Mark {
+                t: e.t,
+                what: format!("issue: {issue}"),
+            }),
+            EventKind::Resolution { resolution } => row.marks.push(Mark {
+                t: e.t,
+                what: format!("resolution: {resolution}"),
+            }),
             _ => {}
         }
     }

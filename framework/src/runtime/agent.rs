@@ -20,6 +20,9 @@ use super::behaviour::{Act, Failure, Outcome};
 use super::context::AgentContext;
 use super::node::{lock, CoreCell, NodeActor, NodeArgs, NodeCore, RoleState};
 use super::protocol::{AgentMsg, LeafMsg, NodeMsg};
+use super::recovery::gate::{Gate, GatedBody};
+use super::recovery::rig::{hold, Which};
+use super::recovery::{Rig, Then};
 use super::supervise::{RestartLimit, RestartLog};
 use super::team::TeamMsg;
 use crate::task::NodeId;
@@ -87,6 +90,8 @@ pub(crate) struct AgentCore {
     restarts: RestartLog,
     /// How many actors this agent has had (more than one: it was restarted).
     incarnation: u32,
+    /// Fault recovery's rig (its monitor and dialogue actors), if the team has it.
+    rig: Option<Arc<Rig>>,
 }
 
 /// The cell holding an agent's kept state.
@@ -126,6 +131,7 @@ impl AgentCore {
             root_done: false,
             restarts: RestartLog::default(),
             incarnation: 0,
+            rig: ctx.recovery.clone(),
         }))
     }
 
@@ -138,6 +144,9 @@ impl AgentCore {
             }
         }
         self.by_actor.clear();
+        if let Some(rig) = &self.rig {
+            rig.stop_all();
+        }
         if behaviour_too {
             if let Some(t) = self.task.take() {
                 t.abort();
@@ -238,6 +247,7 @@ impl Actor for AgentActor {
                 }
             }
         }
+        Rig::spawn_all(&args.ctx, &myself).await?;
         // Who is in the team now: news of arrivals and deaths before this actor was there to
         // hear them (or while it was down) is in the gateway.
         args.ctx.holds.set_live(&args.ctx.gateway.live_peers());
@@ -282,6 +292,9 @@ impl Actor for AgentActor {
             }
             if core.root_done {
                 let _ = state.team.cast(TeamMsg::RootDone(state.ctx.ix));
+            }
+            if let Some(rig) = &core.rig {
+                rig.repeat(&myself);
             }
         } else {
             if state.late {
@@ -444,6 +457,7 @@ impl Actor for AgentActor {
             }
             AgentMsg::InjectFault { node } => core.tell(node, NodeMsg::Fault),
             AgentMsg::Fail => return Err("injected agent fault".into()),
+            AgentMsg::Resolved { leaf } => settled(&mut core, &state.cell, &ctx, leaf),
         }
         Ok(())
     }
@@ -455,6 +469,23 @@ impl Actor for AgentActor {
         state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
         if let SupervisionEvent::ActorFailed(cell, error) = event {
+            let recovery = {
+                let mut core = lock_agent(&state.cell);
+                match core.by_actor.contains_key(&cell.get_id()) {
+                    true => None,
+                    false => {
+                        let which = core.rig.as_ref().and_then(|r| r.owns(cell.get_id()));
+                        let now = tokio::time::Instant::now();
+                        Some((
+                            which,
+                            which.is_some() && core.restarts.allow(now, &state.limit),
+                        ))
+                    }
+                }
+            };
+            if let Some((which, allowed)) = recovery {
+                return restart_recovery(&myself, state, which, allowed, &error.to_string()).await;
+            }
             let id = {
                 let mut core = lock_agent(&state.cell);
                 let Some(id) = core.by_actor.remove(&cell.get_id()) else {
@@ -502,14 +533,46 @@ async fn spawn_node(
 /// Starts the behaviour of `leaf` on the arm.
 fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf: NodeId) {
     let plan = ctx.plan.node(leaf);
-    let super::node::plan::PlanKind::Leaf {
-        leaf: leaf_data,
-        behaviour,
-        ..
-    } = &plan.kind
-    else {
+    let super::node::plan::PlanKind::Leaf { behaviour, .. } = &plan.kind else {
         return;
     };
+    // A new attempt: watched for faults (but a hold), by a gate of its own.
+    let gate = match &ctx.recovery {
+        Some(rig) if !behaviour.holds() => Some(Gate::new(
+            rig.clone(),
+            leaf,
+            plan_leaf(ctx, leaf),
+            plan.path.clone(),
+            ctx.name.clone(),
+            ctx.recorder.clone(),
+            ctx.agent.clone(),
+        )),
+        _ => None,
+    };
+    if let Some(rig) = &ctx.recovery {
+        *hold(&rig.current) = gate.clone();
+    }
+    perform_with(core, cell, ctx, leaf, behaviour.clone(), gate);
+}
+
+/// The leaf data of leaf node `leaf`.
+fn plan_leaf(ctx: &AgentContext, leaf: NodeId) -> crate::task::Leaf {
+    match &ctx.plan.node(leaf).kind {
+        super::node::plan::PlanKind::Leaf { leaf, .. } => leaf.clone(),
+        super::node::plan::PlanKind::Goal { .. } => crate::task::Leaf::bare(""),
+    }
+}
+
+/// Starts `behaviour` on the arm for `leaf`, behind `gate` when the attempt is watched.
+fn perform_with(
+    core: &mut AgentCore,
+    cell: &AgentCell,
+    ctx: &Arc<AgentContext>,
+    leaf: NodeId,
+    behaviour: Arc<dyn super::behaviour::Behaviour>,
+    gate: Option<Arc<Gate>>,
+) {
+    let leaf_data = plan_leaf(ctx, leaf);
     core.arm = Arm::Working { leaf };
     core.held = false;
     core.unreported_end = None;
@@ -517,8 +580,11 @@ fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
     let (tx, rx) = watch::channel(false);
     core.release = Some(tx);
     let steps = {
-        let ctx = ctx.clone();
+        let (ctx, gate) = (ctx.clone(), gate.clone());
         Arc::new(move |step: &str| {
+            if let Some(gate) = &gate {
+                gate.step(step);
+            }
             ctx.recorder.record(
                 &ctx.name,
                 &ctx.plan.node(leaf).path,
@@ -535,7 +601,14 @@ fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
             slot.tell(AgentMsg::Holding { leaf });
         })
     };
-    let act = Act::new(leaf_data.clone(), ctx.body.clone(), steps, holding, rx);
+    let body: Arc<dyn super::behaviour::Body> = match gate {
+        Some(gate) => Arc::new(GatedBody {
+            inner: ctx.body.clone(),
+            gate,
+        }),
+        None => ctx.body.clone(),
+    };
+    let act = Act::new(leaf_data, body, steps, holding, rx);
     let job = tokio::spawn(behaviour.perform(act));
     core.task = Some(job.abort_handle());
     let (cell, slot) = (cell.clone(), ctx.agent.clone());
@@ -630,5 +703,80 @@ async fn restart_node(
         }
         _ => {}
     }
+    Ok(())
+}
+
+/// A dialogue settled the issue of the attempt at `leaf` under way: the agent does what the
+/// settlement says (the arm goes on, another behaviour finishes the leaf, the leaf is done, or
+/// it goes back for anyone to take again).
+fn settled(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf: NodeId) {
+    let Some(rig) = ctx.recovery.clone() else {
+        return;
+    };
+    let Some((l, settlement)) = hold(&rig.unacted).take() else {
+        return;
+    };
+    if l != leaf || core.arm != (Arm::Working { leaf }) {
+        return;
+    }
+    let outcome = match settlement.then {
+        Then::Resume => return,
+        Then::Replace(behaviour) => {
+            if let Some(t) = core.task.take() {
+                t.abort();
+            }
+            let gate = hold(&rig.current).clone();
+            perform_with(core, cell, ctx, leaf, behaviour, gate);
+            return;
+        }
+        Then::Done => Some(super::behaviour::Outcome::Done),
+        Then::Retry => None,
+    };
+    if let Some(t) = core.task.take() {
+        t.abort();
+    }
+    *hold(&rig.current) = None;
+    core.held = false;
+    core.release = None;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    match outcome {
+        Some(outcome) => {
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
+            core.ended = Some((leaf, outcome));
+        }
+        None => core.tell(leaf, NodeMsg::Leaf(LeafMsg::Retry)),
+    }
+    core.arm = Arm::Idle;
+    core.decide();
+}
+
+/// A failed actor that is not a node: the monitor or dialogue actor of fault recovery
+/// (`which`) is restarted over its kept state, if the agent's restart limit `allowed` it.
+async fn restart_recovery(
+    myself: &ActorRef<AgentMsg>,
+    state: &AgentHandle,
+    which: Option<Which>,
+    allowed: bool,
+    error: &str,
+) -> Result<(), ActorProcessingErr> {
+    let (Some(which), Some(rig)) = (which, state.ctx.recovery.clone()) else {
+        return Ok(());
+    };
+    if !allowed {
+        return Err(format!(
+            "the {which:?} actor failed {} times within {:?}, the last time with: {error}",
+            state.limit.max + 1,
+            state.limit.within
+        )
+        .into());
+    }
+    tracing::warn!(agent = %state.ctx.name, actor = ?which, error, "recovery actor failed; restarting it with its state");
+    state.ctx.recorder.record(
+        &state.ctx.name,
+        &crate::task::Path::root(),
+        EventKind::Restarted,
+    );
+    Rig::spawn(&state.ctx, &rig, which, myself.get_cell()).await?;
     Ok(())
 }

@@ -77,4 +77,6 @@ pub(crate) struct AgentContext {
     pub agent: Arc<AgentSlot>,
     /// Injected node failures, if any.
     pub panics: Option<PanicDice>,
+    /// Fault recovery with a person, when the team was given it.
+    pub recovery: Option<Arc<super::recovery::Rig>>,
 }

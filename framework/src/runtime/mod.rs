@@ -111,6 +111,7 @@ mod ideal;
 mod node;
 mod protocol;
 mod record;
+pub mod recovery;
 mod rules;
 mod supervise;
 mod supervisor;
@@ -128,6 +129,7 @@ pub use protocol::{
     PeerSnapshot, ProposalVerdict, Stamp,
 };
 pub use record::{Listener, Recorder};
+pub use recovery::{AttemptWatch, FaultWatch, Recovery, Resolver, Settlement, Speaker, Talk, Then};
 pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
 pub use supervise::RestartLimit;
 pub use supervisor::Stall;

@@ -250,6 +250,9 @@ pub enum LeafMsg {
     HoldStarted,
     /// From the parent: the hold may end.
     ReleaseHold,
+    /// From the agent: a dialogue settled this leaf's issue with `robot_retry`: the claim ends
+    /// without a failure and the leaf is free again, here and on every peer.
+    Retry,
 }
 
 /// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
@@ -319,4 +322,9 @@ pub enum AgentMsg {
     },
     /// Fault injection: make the agent's own actor fail.
     Fail,
+    /// The issue raised on leaf `leaf` was settled (what to do is in the agent's recovery rig).
+    Resolved {
+        /// The leaf.
+        leaf: NodeId,
+    },
 }

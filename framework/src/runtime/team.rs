@@ -130,6 +130,7 @@ pub struct Team {
     rto: Option<Duration>,
     limit: Duration,
     listener: Option<Listener>,
+    recovery: Option<super::recovery::Recovery>,
 }
 
 impl Team {
@@ -150,6 +151,7 @@ impl Team {
             rto: None,
             limit: Duration::from_secs(24 * 3600),
             listener: None,
+            recovery: None,
         }
     }
 
@@ -223,6 +225,14 @@ impl Team {
     /// Calls `listener` with every event as it happens (for live output).
     pub fn listener(mut self, listener: Listener) -> Team {
         self.listener = Some(listener);
+        self
+    }
+
+    /// Watches every attempt at a leaf (but holds) for faults and talks each issue over with
+    /// a person (chapter 5): each agent runs `recovery`'s monitors and dialogue in actors of
+    /// its own (see [`recovery`](super::recovery)).
+    pub fn recovery(mut self, recovery: super::recovery::Recovery) -> Team {
+        self.recovery = Some(recovery);
         self
     }
 
@@ -515,6 +525,10 @@ impl Team {
                 panics: self
                     .node_panics
                     .map(|(p, seed)| PanicDice::new(p, seed ^ (0x51_7cc1_b727 * (i as u64 + 1)))),
+                recovery: self
+                    .recovery
+                    .clone()
+                    .map(|r| Arc::new(super::recovery::Rig::new(r))),
             });
             let cell: AgentCell = AgentCore::new(&ctx);
             members.push(TeamMember { ctx, cell });

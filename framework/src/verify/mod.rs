@@ -42,7 +42,11 @@
 //!   tree (leaf: carried out; THEN/AND/custom: all children; OR: exactly one; WHILE: both);
 //!   every agent's last state for every carried-out leaf is `done`; nobody is still working.
 //!
-//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`) state each rule's details.
+//! - **(g) recovery**: every `issue` gets the one `resolution` figure 5.3 gives for the answers
+//!   heard, and the leaf ends as the resolution says (see the `recovery` rule file).
+//!
+//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`, `recovery`) state each rule's
+//! details.
 //! The whole check is one pass over the trace, then work linear in the number of attempts
 //! (times the tree's depth for the subtree rules).
 //!
@@ -67,6 +71,7 @@ mod completion;
 mod hold;
 mod leaves;
 mod or;
+mod recovery;
 mod run;
 mod then;
 mod verdict;
@@ -128,6 +133,7 @@ pub fn check_with(tree: &Tree, trace: &Trace, options: &Options) -> Verdict {
     if options.require_completion {
         completion::check(&run, &complete, &mut out);
     }
+    recovery::check(&run, options.require_completion, &mut out);
     out.sort_by_key(Violation::sort_key);
 
     let mut executions = vec![0; run.agents.len()];

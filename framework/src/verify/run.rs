@@ -239,7 +239,11 @@ impl<'a> Run<'a> {
                 | EventKind::Claim { .. }
                 | EventKind::Restarted
                 | EventKind::AgentRestarted
-                | EventKind::Joined => {}
+                | EventKind::Joined
+                | EventKind::Issue { .. }
+                | EventKind::Resolution { .. }
+                | EventKind::Say { .. }
+                | EventKind::Hear { .. } => {}
             }
         }
 

@@ -111,6 +111,9 @@ pub enum Rule {
     WhileHold,
     /// (f) The task completes and every agent learns every carried-out leaf.
     Completion,
+    /// (g) Fault recovery: every issue gets the one resolution figure 5.3 gives, and the leaf
+    /// ends as that resolution says.
+    Recovery,
 }
 
 impl fmt::Display for Rule {
@@ -123,6 +126,7 @@ impl fmt::Display for Rule {
             Rule::OrOneBranch => "d: OR one branch",
             Rule::WhileHold => "e: WHILE hold",
             Rule::Completion => "f: completion",
+            Rule::Recovery => "g: recovery",
         })
     }
 }
@@ -329,6 +333,17 @@ pub enum Violation {
         /// The attempt.
         attempt: Attempt,
     },
+    /// (g) An issue or a resolution that breaks the fault-recovery rule.
+    Recovery {
+        /// The event concerned.
+        at: Moment,
+        /// Its agent.
+        agent: String,
+        /// The leaf's path.
+        path: Path,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 impl Violation {
@@ -350,6 +365,7 @@ impl Violation {
                 Rule::WhileHold
             }
             Incomplete { .. } | NotLearned { .. } | StillWorking { .. } => Rule::Completion,
+            Recovery { .. } => Rule::Recovery,
         }
     }
 
@@ -361,7 +377,8 @@ impl Violation {
             | LabelMismatch { at, .. }
             | BadTime { at, .. }
             | StrayFailure { at, .. }
-            | UnfoundedDone { at, .. } => at.index,
+            | UnfoundedDone { at, .. }
+            | Recovery { at, .. } => at.index,
             CarriedOutTwice { executions, .. } => executions.first().map_or(0, |e| e.start.index),
             SharedLeaf { second, .. } | AgentOverlap { second, .. } => second.start.index,
             ThenOrder { later, .. } => later.start.index,
@@ -397,6 +414,12 @@ impl fmt::Display for Violation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use Violation::*;
         match self {
+            Recovery {
+                at,
+                agent,
+                path,
+                problem,
+            } => write!(f, "{agent} at {at}: {path}: {problem}"),
             UnknownPath {
                 at,
                 agent,

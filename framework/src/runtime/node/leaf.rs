@@ -63,6 +63,9 @@ pub(crate) struct LeafState {
     pub done: bool,
     /// This agent's failed attempts.
     pub failures: u32,
+    /// This agent's attempts a dialogue sent back (`robot_retry`): they lower its potential
+    /// like failures, so the leaf is taken again later, but never make it give the leaf up.
+    pub retries: u32,
     /// Peers' claims this agent acknowledged (pending or being carried out).
     pub peer_claims: BTreeMap<AgentIx, Stamp>,
     /// Peers holding this leaf's object for the team.
@@ -77,6 +80,7 @@ impl LeafState {
             claim: Claim::Free,
             done: false,
             failures: 0,
+            retries: 0,
             peer_claims: BTreeMap::new(),
             peer_holding: BTreeSet::new(),
             release_requested: release_at_once,
@@ -98,7 +102,7 @@ impl LeafState {
             holding: !self.done
                 && (matches!(self.claim, Claim::Holding { .. }) || !self.peer_holding.is_empty()),
             available: self.free(active),
-            failures: self.failures,
+            failures: self.failures + self.retries,
             claimed: !self.done
                 && (self.claim.own_stamp().is_some()
                     || !self.peer_claims.is_empty()
@@ -140,6 +144,7 @@ impl Node<'_> {
             LeafMsg::Settled { acq } => self.report_settled(acq),
             LeafMsg::Finished(outcome) => self.finished(outcome),
             LeafMsg::HoldStarted => self.hold_started(),
+            LeafMsg::Retry => self.retry(),
             LeafMsg::ReleaseHold => {
                 let out = self.out;
                 if let Some(l) = self.leaf() {
@@ -162,8 +167,8 @@ impl Node<'_> {
                     leaf, behaviour, ..
                 },
             ) if self.takeable() => {
-                let p =
-                    behaviour.potential(leaf, out.ctx.body.as_ref()) / f64::from(1 + l.failures);
+                let p = behaviour.potential(leaf, out.ctx.body.as_ref())
+                    / f64::from(1 + l.failures + l.retries);
                 (p > 0.0).then_some(Offer {
                     potential: p,
                     leaf: out.plan.id,
@@ -304,6 +309,26 @@ impl Node<'_> {
                 out.wake();
             }
         }
+    }
+
+    /// A dialogue settled the issue of the attempt under way with `robot_retry`: the leaf goes
+    /// back to its state before activation, on every agent: this agent's claim ends (no
+    /// failure counted) and its peers hear the claim released, so any capable agent may take
+    /// it again.
+    fn retry(&mut self) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let stamp = match std::mem::replace(&mut l.claim, Claim::Free) {
+            Claim::Working { stamp } => stamp,
+            other => {
+                l.claim = other;
+                return;
+            }
+        };
+        l.retries += 1;
+        out.broadcast(PeerMsg::Release(stamp));
+        self.update();
+        out.wake();
     }
 
     fn hold_started(&mut self) {
