@@ -20,6 +20,7 @@ pub mod grasp;
 pub mod intent;
 pub mod profile;
 pub mod recovery;
+pub mod recovery_trials;
 pub mod relations;
 pub mod runner;
 pub mod scenario;

@@ -17,7 +17,7 @@
 //!   never stalls on it: the robot raises `unreachable` and asks for help.
 
 use crate::disturb::Disturbances;
-use crate::faults::{MonitorBook, SimSensors, Watch};
+use crate::faults::{MonitorBook, SensorView, SimSensors, Watch};
 use crate::scenario::Setup;
 use crate::world::{lock, SharedWorld, World};
 use crate::SimBody;
@@ -45,6 +45,31 @@ pub struct SimPerson {
     attempted: Mutex<BTreeSet<String>>,
     /// Where each object was when the attempt under way at it began.
     found_at: Mutex<BTreeMap<String, Point3<f32>>>,
+    /// What the person did, in order.
+    acted: Mutex<Vec<Acted>>,
+}
+
+/// One thing the simulated person did to the world (or was needed for), for counting what the
+/// monitors should have noticed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Acted {
+    /// Took `object` at the start of step `step` of its first attempt.
+    Take {
+        /// The object.
+        object: String,
+        /// The step's number (1–8).
+        step: u8,
+    },
+    /// Moved `object` beyond every robot's reach before the start.
+    OutOfReach {
+        /// The object.
+        object: String,
+    },
+    /// A robot came to place `object`, which needs the person's hand (the start of step 5).
+    NeedsHelp {
+        /// The object.
+        object: String,
+    },
 }
 
 impl SimPerson {
@@ -59,6 +84,15 @@ impl SimPerson {
     /// The disturbances.
     pub fn disturbances(&self) -> &Disturbances {
         &self.disturbances
+    }
+
+    /// What the person did so far, in order.
+    pub fn acted(&self) -> Vec<Acted> {
+        held(&self.acted).clone()
+    }
+
+    fn log(&self, a: Acted) {
+        held(&self.acted).push(a);
     }
 }
 
@@ -100,23 +134,28 @@ impl FaultWatch for SimWatch {
             None
         };
         Some(Box::new(SimAttempt {
+            person: self.person.clone(),
             watch: Watch::new(self.book.clone(), &leaf.object),
             sensors: SimSensors::new(self.world.clone(), robot, &leaf.object),
             world: self.world.clone(),
             object: leaf.object.clone(),
             take,
+            needed: false,
         }))
     }
 }
 
 /// One watched attempt in the simulator.
 struct SimAttempt {
+    person: Arc<SimPerson>,
     watch: Watch,
     sensors: SimSensors,
     world: SharedWorld,
     object: String,
     /// The step at whose start the person takes the object, in this attempt.
     take: Option<crate::faults::PickStep>,
+    /// The attempt came to place an object that needs the person's hand.
+    needed: bool,
 }
 
 impl AttemptWatch for SimAttempt {
@@ -137,7 +176,25 @@ impl AttemptWatch for SimAttempt {
             let mut w = lock(&self.world);
             if let Some(o) = w.object(&self.object) {
                 w.person_take(o);
+                self.person.log(Acted::Take {
+                    object: self.object.clone(),
+                    step: next.number(),
+                });
             }
+        }
+        if next == crate::faults::PickStep::AbovePlace
+            && !self.needed
+            && self
+                .person
+                .disturbances
+                .needs_help()
+                .any(|o| o == self.object)
+            && self.sensors.sees(&self.object)
+        {
+            self.needed = true;
+            self.person.log(Acted::NeedsHelp {
+                object: self.object.clone(),
+            });
         }
         self.watch
             .starting(&self.sensors)
@@ -422,7 +479,7 @@ pub fn move_out_of_reach(world: &mut World, object: &str) -> bool {
 pub fn disturbed_team(
     world: SharedWorld,
     weights: Weights,
-    disturbances: &Disturbances,
+    sim: Arc<SimPerson>,
     person: Arc<dyn Person>,
 ) -> Team {
     let book = BehaviourBook::new(Arc::new(AskingPickAndPlace {
@@ -430,7 +487,6 @@ pub fn disturbed_team(
         world: world.clone(),
     }))
     .with(HOLD_VERB, Arc::new(behaviours::Hold::new(weights)));
-    let sim = Arc::new(SimPerson::new(disturbances.clone()));
     let names: Vec<String> = lock(&world).robots.iter().map(|r| r.name.clone()).collect();
     let mut team = Team::new(standard_rules(), book);
     for (i, name) in names.into_iter().enumerate() {
@@ -439,7 +495,7 @@ pub fn disturbed_team(
     team.recovery(Recovery {
         watch: Arc::new(SimWatch::new(
             world.clone(),
-            disturbances.monitors(),
+            sim.disturbances().monitors(),
             sim.clone(),
         )),
         resolver: Arc::new(SimResolver::new(world, person, sim)),
@@ -454,14 +510,29 @@ pub async fn run_disturbed(
     person: Arc<dyn Person>,
     configure: impl FnOnce(Team) -> Team,
 ) -> Result<(RunReport, World), RunError> {
+    let sim = Arc::new(SimPerson::new(disturbances.clone()));
+    run_with(setup, sim, person, configure).await
+}
+
+/// As [`run_disturbed`], with the simulated person `sim` (keep a clone to read what it did).
+pub async fn run_with(
+    setup: &Setup,
+    sim: Arc<SimPerson>,
+    person: Arc<dyn Person>,
+    configure: impl FnOnce(Team) -> Team,
+) -> Result<(RunReport, World), RunError> {
     let mut world = setup.world.clone();
-    for d in disturbances.entries() {
+    for d in sim.disturbances().entries() {
         if let crate::disturb::Disturbance::OutOfReach { object } = d {
-            move_out_of_reach(&mut world, object);
+            if move_out_of_reach(&mut world, object) {
+                sim.log(Acted::OutOfReach {
+                    object: object.clone(),
+                });
+            }
         }
     }
     let shared = world.shared();
-    let team = disturbed_team(shared.clone(), setup.weights, disturbances, person);
+    let team = disturbed_team(shared.clone(), setup.weights, sim, person);
     let report = configure(team).run(&setup.tree).await?;
     let world = lock(&shared).clone();
     Ok((report, world))

@@ -11,7 +11,9 @@
 //!   no → `robot_retry`; `unreachable`: yes → `robot_finish`, otherwise the same; `positioning`:
 //!   no question, `collab_finish`);
 //! - after `human_finish`, `robot_finish` or `collab_finish` the agent's attempt ends `done`,
-//!   and nobody works on the leaf again;
+//!   and nobody works on the leaf again (after `robot_finish` / `collab_finish` the robot goes
+//!   on, and a new issue in the same attempt, such as the object taken from its gripper, then
+//!   decides instead);
 //! - after `robot_retry` the attempt ends without `done`, and the leaf is done later (for a
 //!   finished run): carried out by a later attempt (rule (a) sees that it is carried out once).
 
@@ -31,8 +33,10 @@ struct Open {
 
 /// What a settled issue still requires of the leaf.
 enum Pending {
-    /// The agent's next state for the leaf must be `done`; nobody works on it after.
-    Finish,
+    /// The agent's next state for the leaf must be `done`; nobody works on it after. A robot
+    /// that goes on itself (`robot_finish`, `collab_finish`, when `goes_on`) may still meet a
+    /// new issue in the same attempt, which then decides instead.
+    Finish { goes_on: bool },
     /// The agent's next state must not be `done`; the leaf must be done later.
     Retry,
 }
@@ -89,9 +93,10 @@ pub(crate) fn check(run: &Run<'_>, finished: bool, out: &mut Vec<Violation>) {
             EventKind::State { state, .. } => {
                 if let Some((at, p)) = pending.remove(&(agent, &e.path)) {
                     match (p, *state) {
-                        (Pending::Finish, NodeState::Done) | (Pending::Retry, NodeState::Active)
+                        (Pending::Finish { .. }, NodeState::Done)
+                        | (Pending::Retry, NodeState::Active)
                         | (Pending::Retry, NodeState::Inactive) => {}
-                        (Pending::Finish, s) => out.push(problem(
+                        (Pending::Finish { .. }, s) => out.push(problem(
                             run,
                             at,
                             &e.path,
@@ -123,6 +128,21 @@ pub(crate) fn check(run: &Run<'_>, finished: bool, out: &mut Vec<Violation>) {
                 last.insert((agent, &e.path), *state);
             }
             EventKind::Issue { issue } => {
+                match pending.remove(&(agent, &e.path)) {
+                    Some((_, Pending::Finish { goes_on: true })) => {
+                        finished_leaves.remove(&e.path);
+                    }
+                    Some((at, Pending::Finish { goes_on: false })) => out.push(problem(
+                        run,
+                        index,
+                        &e.path,
+                        format!("issue `{issue}` on a leaf the person finished at #{at}"),
+                    )),
+                    Some(p) => {
+                        pending.insert((agent, &e.path), p);
+                    }
+                    None => {}
+                }
                 if let Some(o) = open.get(agent) {
                     out.push(problem(
                         run,
@@ -199,7 +219,8 @@ pub(crate) fn check(run: &Run<'_>, finished: bool, out: &mut Vec<Violation>) {
                         retried.insert(&e.path, index);
                     }
                     "human_finish" | "robot_finish" | "collab_finish" => {
-                        pending.insert((agent, &e.path), (index, Pending::Finish));
+                        let goes_on = resolution != "human_finish";
+                        pending.insert((agent, &e.path), (index, Pending::Finish { goes_on }));
                         finished_leaves.insert(&e.path, index);
                     }
                     other => out.push(problem(
