@@ -21,7 +21,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Carry a task out with a team of simulated robots.
-    Run(commands::run::Args),
+    Run(Box<commands::run::Args>),
     /// Run a scenario with the distance-only and the distance-and-grasp metric (section 7.2).
     CompareMetrics(commands::compare_metrics::Args),
     /// Run the tea-time task with two robots and draw its timing diagram.
@@ -60,7 +60,7 @@ fn main() -> ExitCode {
         )
         .init();
     let result = match cli.command {
-        Command::Run(args) => commands::run::run(args),
+        Command::Run(args) => commands::run::run(*args),
         Command::CompareMetrics(args) => commands::compare_metrics::run(args),
         Command::Demo(args) => commands::demo::run(args),
         Command::Bench(args) => commands::bench::run(args),

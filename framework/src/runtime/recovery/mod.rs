@@ -117,6 +117,9 @@ pub enum Speaker {
     Person,
 }
 
+/// Where a dialogue's lines are recorded.
+pub(crate) type LineSink = Arc<dyn Fn(Speaker, &str) + Send + Sync>;
+
 /// What a [`Resolver`] is given: the issue, the leaf, the agent's (ungated) body, and where
 /// its lines go.
 pub struct Talk {
@@ -131,7 +134,7 @@ pub struct Talk {
     pub(crate) lines: Arc<Mutex<Vec<(Speaker, String)>>>,
     pub(crate) replay: usize,
     pub(crate) said: Arc<Mutex<usize>>,
-    pub(crate) record: Arc<dyn Fn(Speaker, &str) + Send + Sync>,
+    pub(crate) record: LineSink,
 }
 
 impl Talk {
