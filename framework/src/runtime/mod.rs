@@ -112,6 +112,7 @@ mod node;
 mod offers;
 mod protocol;
 mod record;
+pub mod recovery;
 mod rules;
 mod supervise;
 mod supervisor;
@@ -129,6 +130,7 @@ pub use protocol::{
     PeerSnapshot, ProposalVerdict, Stamp,
 };
 pub use record::{Listener, Recorder};
+pub use recovery::{AttemptWatch, FaultWatch, Recovery, Resolver, Settlement, Speaker, Talk, Then};
 pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
 pub use supervise::RestartLimit;
 pub use supervisor::Stall;
