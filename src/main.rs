@@ -32,6 +32,8 @@ enum Command {
     Show(commands::show::Args),
     /// Turn one English instruction into a task tree.
     Parse(commands::parse::Args),
+    /// Hear a spoken yes or no from a WAV file (feature `speech`).
+    Answer(commands::answer::Args),
     /// Teach tasks by a dialogue (interactive, or from a script of the human's lines).
     Teach(commands::teach::Args),
     /// List the tasks stored in the task library.
@@ -66,6 +68,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::run(args),
         Command::Show(args) => commands::show::run(args),
         Command::Parse(args) => commands::parse::run(args),
+        Command::Answer(args) => commands::answer::run(args),
         Command::Teach(args) => commands::teach::run(args),
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),

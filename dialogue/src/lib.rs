@@ -45,6 +45,7 @@ mod manager;
 pub mod person;
 pub mod recovery;
 pub mod runner;
+pub mod speech;
 pub mod teach;
 pub mod verbs;
 mod words;

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod answer;
 pub mod bench;
 pub mod chaos;
 pub mod compare_metrics;
@@ -10,6 +11,8 @@ pub mod monitor;
 pub mod parse;
 pub mod run;
 pub mod show;
+pub mod speech;
+pub mod speech_teach;
 pub mod tasks;
 pub mod teach;
 pub mod trials;

@@ -5,6 +5,9 @@
 //! transcript (`H: …` / `R: …`). In a script, empty lines and lines starting with `#` are
 //! skipped. Stored tasks go to the library folder: `--library DIR`, else `$GROVE_LIBRARY`,
 //! else `./grove-tasks`.
+//!
+//! `--speech` (feature `speech`) speaks the robot's lines and hears the human's: see
+//! [`super::speech_teach`].
 
 use super::tasks::open_library;
 use anyhow::Context;
@@ -22,6 +25,13 @@ pub struct Args {
     /// Read the human's lines from FILE, one per line, instead of the terminal.
     #[arg(long, value_name = "FILE")]
     script: Option<PathBuf>,
+    /// Talk instead of typing: the robot speaks (espeak-ng) and listens (PocketSphinx); needs
+    /// a build with `--features speech`.
+    #[arg(long, conflicts_with = "script")]
+    speech: bool,
+    /// The flags of `--speech`.
+    #[command(flatten)]
+    speech_args: super::speech::SpeechArgs,
 }
 
 /// The runner that carries out what is taught: each basic step at once, a high-level task after
@@ -29,7 +39,7 @@ pub struct Args {
 ///
 /// Taught steps run at once with two simulated robots, in virtual time; what they did is said
 /// on the terminal.
-fn task_runner() -> impl TaskRunner {
+pub(crate) fn task_runner() -> impl TaskRunner {
     let robots = grove_agents::robots_from_arg("2").unwrap_or_default();
     grove_agents::SimRunner::new(robots, 1, grove_agents::Metric::Grasp).narrated()
 }
@@ -42,6 +52,13 @@ fn say(line: &str) {
 /// Runs `grove teach`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let dir = args.library.unwrap_or_else(default_dir);
+    if args.speech {
+        super::speech_teach::run(&dir, &args.speech_args)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    if args.speech_args.any() {
+        anyhow::bail!("--audio, --voice and --speak-to are for `grove teach --speech`");
+    }
     let (library, _) = open_library(&dir)?;
     let (lines, interactive): (Box<dyn BufRead>, bool) = match &args.script {
         Some(file) => {

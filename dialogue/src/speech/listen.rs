@@ -1,0 +1,215 @@
+//! Speech in: utterances from WAV files in turn (`--audio FILE`, so runs can be replayed) or
+//! from the default input (the `arecord` program of Debian's `alsa-utils`, cut at the pause
+//! after speech), and a [`Listener`] that decodes and judges them.
+
+use super::{Audio, Heard, Listening, Model, Recognizer, RecognizerError, SpokenGrammar};
+use super::{Vocabulary, MODEL_RATE};
+use std::collections::VecDeque;
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+use thiserror::Error;
+
+/// Why no utterance could be had.
+#[derive(Debug, Error)]
+pub enum EarsError {
+    /// Every `--audio` file was used.
+    #[error("no more audio: all {0} --audio file(s) were heard")]
+    NoMore(usize),
+    /// A file could not be read.
+    #[error(transparent)]
+    Audio(#[from] super::AudioError),
+    /// The default input could not be recorded.
+    #[error(
+        "cannot record from the default input ({0}); give the audio as --audio FILE.wav, \
+         or install alsa-utils for `arecord`"
+    )]
+    Record(String),
+    /// The recognizer failed.
+    #[error(transparent)]
+    Recognizer(#[from] RecognizerError),
+}
+
+/// Where utterances come from.
+#[derive(Debug)]
+pub enum Ears {
+    /// WAV files, one utterance each, used in order.
+    Files {
+        /// The files not heard yet.
+        left: VecDeque<PathBuf>,
+        /// How many there were.
+        total: usize,
+    },
+    /// The default audio input.
+    Microphone,
+}
+
+/// The loudness (RMS of 16-bit samples) above which a 30 ms frame counts as speech.
+const SPEECH_RMS: f64 = 600.0;
+/// The pause that ends an utterance, in 30 ms frames (0.9 s).
+const PAUSE_FRAMES: usize = 30;
+/// The longest utterance recorded, in 30 ms frames (15 s).
+const MAX_FRAMES: usize = 500;
+
+impl Ears {
+    /// Ears hearing `files` in order.
+    pub fn files(files: impl IntoIterator<Item = PathBuf>) -> Ears {
+        let left: VecDeque<PathBuf> = files.into_iter().collect();
+        Ears::Files {
+            total: left.len(),
+            left,
+        }
+    }
+
+    /// The next utterance.
+    pub fn next_utterance(&mut self) -> Result<Audio, EarsError> {
+        match self {
+            Ears::Files { left, total } => {
+                let path = left.pop_front().ok_or(EarsError::NoMore(*total))?;
+                Ok(Audio::load(&path)?)
+            }
+            Ears::Microphone => record(),
+        }
+    }
+}
+
+/// Records one utterance from the default input: from the first loud frame to the pause
+/// after it.
+fn record() -> Result<Audio, EarsError> {
+    let mut child = Command::new("arecord")
+        .args(["-q", "-f", "S16_LE", "-c", "1", "-t", "raw", "-r"])
+        .arg(MODEL_RATE.to_string())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| EarsError::Record(format!("arecord: {e}")))?;
+    let frame_len = (MODEL_RATE as usize * 30) / 1000;
+    let mut bytes = vec![0u8; frame_len * 2];
+    let mut kept: Vec<i16> = Vec::new();
+    let (mut started, mut quiet, mut frames) = (false, 0usize, 0usize);
+    let result = (|| {
+        let stdout = child
+            .stdout
+            .as_mut()
+            .ok_or_else(|| EarsError::Record("arecord gave no output".into()))?;
+        loop {
+            if let Err(e) = stdout.read_exact(&mut bytes) {
+                return Err(EarsError::Record(format!("arecord stopped: {e}")));
+            }
+            let frame: Vec<i16> = bytes
+                .chunks_exact(2)
+                .map(|b| i16::from_le_bytes([b[0], b[1]]))
+                .collect();
+            let rms = (frame.iter().map(|&s| f64::from(s).powi(2)).sum::<f64>()
+                / frame.len() as f64)
+                .sqrt();
+            let loud = rms > SPEECH_RMS;
+            if loud {
+                started = true;
+                quiet = 0;
+            } else if started {
+                quiet += 1;
+            }
+            if started {
+                kept.extend_from_slice(&frame);
+                frames += 1;
+            }
+            if (started && quiet >= PAUSE_FRAMES) || frames >= MAX_FRAMES {
+                return Ok(());
+            }
+        }
+    })();
+    let _ = child.kill();
+    let status = child.wait();
+    if let Err(e) = result {
+        let mut stderr = String::new();
+        if let Some(mut err) = child.stderr.take() {
+            let _ = err.read_to_string(&mut stderr);
+        }
+        let said = stderr.lines().next().unwrap_or_default().trim().to_string();
+        return Err(match (said.is_empty(), status) {
+            (false, _) => EarsError::Record(said),
+            _ => e,
+        });
+    }
+    Ok(Audio {
+        rate: MODEL_RATE,
+        samples: kept.iter().map(|&s| f32::from(s) / 32768.0).collect(),
+    })
+}
+
+/// Two recognizers with one grammar and the confidence needed to act.
+///
+/// PocketSphinx held to a grammar always answers with *some* sentence of it, and its lattice
+/// posterior for a grammar search comes out as 1 whatever was said, so it gives no usable
+/// confidence. A listener therefore hears each utterance twice, through two analyses of the
+/// sound (16 kHz with a 512-point FFT, and 22.05 kHz with a 1024-point one): a guess forced
+/// on a word that was not clearly said tends to fall differently in the two, while clear
+/// speech comes out the same. Its confidence is 1 when both heard the same words, else 0.
+pub struct Listener {
+    recognizer: Recognizer,
+    second: Recognizer,
+    grammar: SpokenGrammar,
+    threshold: f64,
+}
+
+/// The rate of the listener's second analysis (espeak-ng's own rate).
+const SECOND_RATE: u32 = 22_050;
+
+impl Listener {
+    /// A listener for `listening` over `vocabulary` (words the model cannot pronounce are
+    /// left out) with the English `model`.
+    pub fn new(
+        model: &Model,
+        vocabulary: &Vocabulary,
+        listening: Listening,
+        threshold: f64,
+    ) -> Result<Listener, RecognizerError> {
+        let mut vocabulary = vocabulary.clone();
+        let words = model.words()?;
+        let dropped = vocabulary.retain_pronounceable(|w| words.contains(w));
+        if !dropped.is_empty() {
+            tracing::warn!(
+                words = %dropped.join(", "),
+                "words not in the speech dictionary cannot be heard"
+            );
+        }
+        let grammar = SpokenGrammar::new(&vocabulary, listening);
+        Ok(Listener {
+            recognizer: Recognizer::new(model, &grammar)?,
+            second: Recognizer::at_rate(model, &grammar, SECOND_RATE)?,
+            grammar,
+            threshold,
+        })
+    }
+
+    /// Decodes `audio` and judges what was heard.
+    pub fn hear(&self, audio: &Audio) -> Result<Heard, RecognizerError> {
+        let h = self.hypothesis(audio)?;
+        Ok(Heard::judge(
+            &h.text,
+            h.confidence,
+            &self.grammar,
+            self.threshold,
+        ))
+    }
+
+    /// Decodes `audio`: the first analysis's words, with the two analyses' agreement as the
+    /// confidence (1 or 0), before judging.
+    pub fn hypothesis(&self, audio: &Audio) -> Result<super::Hypothesis, RecognizerError> {
+        let mut first = self.recognizer.decode(audio)?;
+        let second = self.second.decode(audio)?;
+        first.confidence = if first.text == second.text && !first.text.is_empty() {
+            1.0
+        } else {
+            0.0
+        };
+        Ok(first)
+    }
+
+    /// The grammar listened with.
+    pub fn grammar(&self) -> &SpokenGrammar {
+        &self.grammar
+    }
+}

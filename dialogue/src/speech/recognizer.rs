@@ -1,0 +1,272 @@
+//! The recognizer: PocketSphinx (Debian's `libpocketsphinx-dev` and its English model,
+//! `pocketsphinx-en-us`) held to a [`SpokenGrammar`] written out as JSGF.
+//!
+//! A decoder is not thread-safe and holds raw C pointers, so a [`Recognizer`] stays on the
+//! thread that made it (it is not `Send`): callers make one on a blocking thread and decode
+//! there.
+
+use super::{Audio, SpokenGrammar, MODEL_RATE};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Where Debian's `pocketsphinx-en-us` puts the English model.
+pub const DEBIAN_MODEL_DIR: &str = "/usr/share/pocketsphinx/model/en-us";
+
+/// Why the recognizer could not be set up or run.
+#[derive(Debug, Error)]
+pub enum RecognizerError {
+    /// The acoustic model or its dictionary is missing.
+    #[error(
+        "the English speech model is missing ({path}); install it with \
+         `apt-get install pocketsphinx-en-us`, or set GROVE_SPEECH_MODEL to its folder"
+    )]
+    NoModel {
+        /// The file looked for.
+        path: String,
+    },
+    /// The grammar file could not be written.
+    #[error("cannot write the speech grammar to {path}: {source}")]
+    Grammar {
+        /// The file.
+        path: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// PocketSphinx refused its configuration or failed while decoding.
+    #[error("the speech recognizer failed: {0}")]
+    Decoder(String),
+}
+
+/// The English model's files.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Model {
+    /// The acoustic model folder (`…/en-us/en-us`).
+    pub hmm: PathBuf,
+    /// The pronouncing dictionary (`…/cmudict-en-us.dict`).
+    pub dict: PathBuf,
+}
+
+impl Model {
+    /// The model in `dir` (laid out as Debian's package lays it), checked to exist.
+    pub fn in_dir(dir: &Path) -> Result<Model, RecognizerError> {
+        let model = Model {
+            hmm: dir.join("en-us"),
+            dict: dir.join("cmudict-en-us.dict"),
+        };
+        for needed in [model.hmm.join("mdef"), model.dict.clone()] {
+            if !needed.is_file() {
+                return Err(RecognizerError::NoModel {
+                    path: needed.display().to_string(),
+                });
+            }
+        }
+        Ok(model)
+    }
+
+    /// The model in `$GROVE_SPEECH_MODEL`, else where Debian installs it.
+    pub fn find() -> Result<Model, RecognizerError> {
+        let dir = std::env::var_os("GROVE_SPEECH_MODEL")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from(DEBIAN_MODEL_DIR));
+        Model::in_dir(&dir)
+    }
+
+    /// The words of the pronouncing dictionary (alternative pronunciations `word(2)` folded
+    /// into `word`).
+    pub fn words(&self) -> Result<HashSet<String>, RecognizerError> {
+        let text = std::fs::read_to_string(&self.dict).map_err(|_| RecognizerError::NoModel {
+            path: self.dict.display().to_string(),
+        })?;
+        Ok(text
+            .lines()
+            .filter_map(|l| l.split_whitespace().next())
+            .map(|w| w.split('(').next().unwrap_or(w).to_string())
+            .collect())
+    }
+}
+
+/// What the recognizer heard in one utterance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hypothesis {
+    /// The words, lower case, separated by single spaces; empty when nothing was heard.
+    pub text: String,
+    /// The posterior probability of the whole hypothesis, 0..1 (from the word lattice).
+    pub confidence: f64,
+    /// The path score of the hypothesis (log, base 1.0001; higher is better).
+    pub score: i32,
+    /// How many 10 ms frames were decoded.
+    pub frames: i32,
+}
+
+/// PocketSphinx with one grammar.
+pub struct Recognizer {
+    decoder: pocketsphinx::PsDecoder,
+    rate: u32,
+    primed: std::cell::Cell<bool>,
+}
+
+impl Recognizer {
+    /// A recognizer for `grammar` with `model`. Every word of the grammar must be in the
+    /// model's dictionary (see [`super::Vocabulary::retain_pronounceable`]).
+    pub fn new(model: &Model, grammar: &SpokenGrammar) -> Result<Recognizer, RecognizerError> {
+        Recognizer::at_rate(model, grammar, MODEL_RATE)
+    }
+
+    /// A recognizer that takes audio at `rate` Hz as it is (22050 Hz is espeak-ng's rate),
+    /// its analysis window widened to match (`-nfft 1024` above 16 kHz).
+    pub fn at_rate(
+        model: &Model,
+        grammar: &SpokenGrammar,
+        rate: u32,
+    ) -> Result<Recognizer, RecognizerError> {
+        let words = model.words()?;
+        if let Some(missing) = grammar.words().into_iter().find(|w| !words.contains(w)) {
+            return Err(RecognizerError::Decoder(format!(
+                "the grammar's word `{missing}` is not in the dictionary {}",
+                model.dict.display()
+            )));
+        }
+        let file = grammar_file();
+        std::fs::write(&file, grammar.to_jsgf()).map_err(|source| RecognizerError::Grammar {
+            path: file.display().to_string(),
+            source,
+        })?;
+        let jsgf = file.display().to_string();
+        let result = Recognizer::with_search(model, &["-jsgf", &jsgf], rate);
+        let _ = std::fs::remove_file(&file);
+        result
+    }
+
+    fn with_search(
+        model: &Model,
+        search: &[&str],
+        rate: u32,
+    ) -> Result<Recognizer, RecognizerError> {
+        let (hmm, dict) = (
+            model.hmm.display().to_string(),
+            model.dict.display().to_string(),
+        );
+        for arg in [hmm.as_str(), dict.as_str()].iter().chain(search) {
+            if arg.contains('\0') {
+                return Err(RecognizerError::Decoder(format!(
+                    "the path {arg:?} holds a NUL byte"
+                )));
+            }
+        }
+        let samprate = rate.to_string();
+        let nfft = if rate > MODEL_RATE { "1024" } else { "512" };
+        let mut args = vec![
+            "-hmm",
+            &hmm,
+            "-dict",
+            &dict,
+            "-samprate",
+            &samprate,
+            "-nfft",
+            nfft,
+            "-logfn",
+            "/dev/null",
+            "-bestpath",
+            "yes",
+        ];
+        args.extend_from_slice(search);
+        let config = pocketsphinx::CmdLn::init(true, &args)
+            .map_err(|_| RecognizerError::Decoder("it refused its configuration".into()))?;
+        // `PsDecoder::init` asserts on a null decoder (a model or grammar it could not load):
+        // caught here, so it is an error and not a crash.
+        let decoder = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pocketsphinx::PsDecoder::init(config)
+        }))
+        .map_err(|_| {
+            RecognizerError::Decoder(format!(
+                "it could not load the model {} with the grammar",
+                model.hmm.display()
+            ))
+        })?;
+        Ok(Recognizer {
+            decoder,
+            rate,
+            primed: std::cell::Cell::new(false),
+        })
+    }
+
+    /// Decodes one utterance of `audio` (resampled to the model's rate if need be).
+    ///
+    /// Half a second of silence is put before and after it (speech that starts at the first
+    /// sample, as espeak-ng's does, otherwise loses its first sound), and a dither of a few
+    /// least significant bits (seeded, so decoding is repeatable) is added: digital silence
+    /// has no spectrum to take the logarithm of.
+    pub fn decode(&self, audio: &Audio) -> Result<Hypothesis, RecognizerError> {
+        let speech = audio.resampled(self.rate).to_i16();
+        let pad = self.rate as usize / 2;
+        let mut state: u32 = 0x2545_F491;
+        let samples: Vec<i16> = std::iter::repeat_n(0, pad)
+            .chain(speech)
+            .chain(std::iter::repeat_n(0, pad))
+            .map(|s: i16| {
+                state ^= state << 13;
+                state ^= state >> 17;
+                state ^= state << 5;
+                s.saturating_add((state % 7) as i16 - 3)
+            })
+            .collect();
+        // The decoder's running cepstral mean starts from the model's guess, which fits
+        // espeak-ng's (and many a microphone's) sound badly: a fresh decoder hears its first
+        // utterance once to set it, then decodes it for real.
+        if !self.primed.replace(true) {
+            self.decode_samples(&samples)?;
+        }
+        self.decode_samples(&samples)
+    }
+
+    /// Decodes one utterance of 16-bit samples at the recognizer's rate.
+    pub fn decode_samples(&self, samples: &[i16]) -> Result<Hypothesis, RecognizerError> {
+        let failed = |what: &str| RecognizerError::Decoder(format!("it could not {what}"));
+        self.decoder
+            .start_utt(None)
+            .map_err(|_| failed("start an utterance"))?;
+        self.decoder
+            .process_raw(samples, false, true)
+            .map_err(|_| failed("process the audio"))?;
+        self.decoder
+            .end_utt()
+            .map_err(|_| failed("end the utterance"))?;
+        let (text, score) = self
+            .decoder
+            .get_hyp()
+            .map(|(hyp, _, score)| {
+                let words: Vec<String> = hyp
+                    .split_whitespace()
+                    .map(str::to_ascii_lowercase)
+                    .collect();
+                (words.join(" "), score)
+            })
+            .unwrap_or_default();
+        // The posterior is a log in base 1.0001 (PocketSphinx's default log base).
+        let log = f64::from(self.decoder.get_prob());
+        let confidence = if text.is_empty() {
+            0.0
+        } else {
+            (log * 1.0001f64.ln()).exp().clamp(0.0, 1.0)
+        };
+        Ok(Hypothesis {
+            text,
+            confidence,
+            score,
+            frames: self.decoder.get_n_frames(),
+        })
+    }
+}
+
+/// A fresh file name for a grammar in the temporary folder.
+fn grammar_file() -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    std::env::temp_dir().join(format!(
+        "grove-speech-{}-{}.gram",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ))
+}

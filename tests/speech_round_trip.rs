@@ -1,0 +1,156 @@
+//! Speech round trip (feature `speech`; Debian `espeak-ng`, `libpocketsphinx-dev`,
+//! `pocketsphinx-en-us`): sentences generated from the spoken grammar are rendered by
+//! espeak-ng (two voices, two speeds), decoded by PocketSphinx with the generated JSGF grammar,
+//! parsed, and compared with the tree the same sentence gives as text. A sentence the
+//! recognizer is unsure of is asked back, never acted on: no wrong tree may come out sure.
+//!
+//! `GROVE_SPEECH_SENTENCES=N` sets how many sentences (default 100); the figure printed with
+//! `--nocapture` is the one in the README.
+#![cfg(feature = "speech")]
+
+use grove_dialogue::speech::{
+    render, Audio, Heard, Listener, Listening, Model, Vocabulary, DEFAULT_THRESHOLD,
+};
+use grove_dialogue::{parse_instruction, NoTasks};
+
+/// A small seeded generator (splitmix64): `choose(n)` in `0..n`.
+fn chooser(seed: u64) -> impl FnMut(usize) -> usize {
+    let mut state = seed;
+    move |n| {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) % n.max(1) as u64) as usize
+    }
+}
+
+/// Adds quiet seeded noise (about -46 dB), as a room would.
+fn noisy(audio: Audio, seed: u64) -> Audio {
+    let mut next = chooser(seed);
+    let samples = audio
+        .samples
+        .iter()
+        .map(|s| s + (next(1001) as f32 - 500.0) / 100_000.0)
+        .collect();
+    Audio {
+        rate: audio.rate,
+        samples,
+    }
+}
+
+fn sentences_wanted() -> usize {
+    std::env::var("GROVE_SPEECH_SENTENCES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(100)
+}
+
+/// The two voices and two speeds of the round trip.
+const STYLES: [(&str, u32); 4] = [
+    ("en-us", 140),
+    ("en-gb", 140),
+    ("en-us", 190),
+    ("en-gb", 190),
+];
+
+#[test]
+fn spoken_instructions_become_the_same_trees_as_typed_ones() {
+    let model = Model::find().expect("the English model (pocketsphinx-en-us)");
+    let listener = Listener::new(
+        &model,
+        &Vocabulary::default(),
+        Listening::Instruction,
+        DEFAULT_THRESHOLD,
+    )
+    .expect("a recognizer");
+    let mut choose = chooser(2026);
+    let n = sentences_wanted();
+    let (mut right, mut asked, mut wrong) = (0, 0, Vec::new());
+    for i in 0..n {
+        let sentence = listener.grammar().sample(&mut choose);
+        let typed = parse_instruction(&sentence, &NoTasks)
+            .unwrap_or_else(|e| panic!("`{sentence}` does not parse as text: {e}"));
+        let (voice, speed) = STYLES[i % STYLES.len()];
+        let audio = noisy(
+            render(&sentence, voice, speed, 50).expect("espeak-ng"),
+            i as u64,
+        );
+        // Decoded once: a decoder's running cepstral mean makes a second decoding differ.
+        let hyp = listener.hypothesis(&audio).expect("decoding");
+        let heard = Heard::judge(
+            &hyp.text,
+            hyp.confidence,
+            listener.grammar(),
+            DEFAULT_THRESHOLD,
+        );
+        match &heard {
+            Heard::Sure(text) => match parse_instruction(text, &NoTasks) {
+                Ok(spoken) if spoken.tree == typed.tree => right += 1,
+                other => wrong.push(format!(
+                    "`{sentence}` ({voice}, {speed}) heard sure as `{text}` ({:.2}): {:?}",
+                    hyp.confidence,
+                    other.map(|i| i.tree.to_string())
+                )),
+            },
+            _ => {
+                asked += 1;
+                eprintln!(
+                    "asked back: `{sentence}` ({voice}, {speed}) heard `{}` ({:.2})",
+                    hyp.text, hyp.confidence
+                );
+            }
+        }
+    }
+    let accuracy = right as f64 / n as f64;
+    println!(
+        "speech round trip: {right}/{n} sentences right ({:.1}%), {asked} asked back, {} wrong \
+         trees acted on",
+        accuracy * 100.0,
+        wrong.len()
+    );
+    assert!(
+        wrong.is_empty(),
+        "wrong trees acted on:\n{}",
+        wrong.join("\n")
+    );
+    assert!(accuracy >= 0.9, "accuracy {accuracy:.3} below 90%");
+}
+
+#[test]
+fn yes_and_no_are_heard() {
+    let model = Model::find().expect("the English model (pocketsphinx-en-us)");
+    let listener = Listener::new(
+        &model,
+        &Vocabulary::default(),
+        Listening::YesNo,
+        DEFAULT_THRESHOLD,
+    )
+    .expect("a recognizer");
+    let voices = ["en-us", "en-gb", "en-gb-scotland", "en-029", "en-gb-x-rp"];
+    let (mut right, mut asked, mut wrong) = (0, 0, Vec::new());
+    let n = 200;
+    for i in 0..n {
+        let word = if i % 2 == 0 { "yes" } else { "no" };
+        let voice = voices[(i / 2) % voices.len()];
+        let speed = 120 + 10 * ((i / 10) % 10) as u32;
+        let pitch = 20 + 6 * ((i / 20) % 10) as u32;
+        let audio = noisy(
+            render(word, voice, speed, pitch).expect("espeak-ng"),
+            i as u64,
+        );
+        match listener.hear(&audio).expect("decoding") {
+            Heard::Sure(text) if text == word => right += 1,
+            Heard::Sure(text) => {
+                wrong.push(format!("`{word}` ({voice}, {speed}, {pitch}) as `{text}`"))
+            }
+            _ => asked += 1,
+        }
+    }
+    println!(
+        "yes/no: {right}/{n} right, {asked} asked again, {} wrong",
+        wrong.len()
+    );
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    assert!(right * 100 >= 99 * n, "{right}/{n}");
+}
