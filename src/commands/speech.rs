@@ -9,10 +9,12 @@ use anyhow::Context;
 use std::path::{Path, PathBuf};
 
 /// The Debian packages speech needs, as one install line.
+#[cfg_attr(feature = "speech", allow(dead_code))]
 pub const APT_LINE: &str =
     "apt-get install -y espeak-ng libespeak-ng-dev libpocketsphinx-dev pocketsphinx-en-us";
 
 /// The error of a speech flag in a build without speech.
+#[cfg_attr(feature = "speech", allow(dead_code))]
 pub fn not_built(flag: &str) -> anyhow::Error {
     anyhow::anyhow!(
         "{flag} needs speech, and this grove was built without it: install the speech packages \
@@ -133,7 +135,10 @@ pub fn ears(args: &SpeechArgs) -> grove_dialogue::speech::Ears {
 }
 
 /// The person of `--human speech`: the robots' lines spoken (and printed), yes/no heard.
+/// (For `grove run --human speech`, wired once the `--human` flag of the fault-recovery issue
+/// lands.)
 #[cfg(feature = "speech")]
+#[allow(dead_code)]
 pub fn speech_person(
     args: &SpeechArgs,
 ) -> anyhow::Result<std::sync::Arc<dyn grove_dialogue::Person>> {
@@ -149,6 +154,7 @@ pub fn speech_person(
 
 /// The person of `--human speech` (needs the `speech` feature).
 #[cfg(not(feature = "speech"))]
+#[allow(dead_code)]
 pub fn speech_person(
     _args: &SpeechArgs,
 ) -> anyhow::Result<std::sync::Arc<dyn grove_dialogue::Person>> {

@@ -342,7 +342,9 @@ mod tests {
     #[test]
     fn whole_sentences_are_accepted_and_cut_ones_are_not() {
         let g = SpokenGrammar::new(&Vocabulary::default(), Listening::Instruction);
-        let s = |t: &str| t.split(' ').collect::<Vec<_>>();
+        fn s(t: &str) -> Vec<&str> {
+            t.split(' ').collect()
+        }
         assert!(g.accepts(&s("place the cup on the table")));
         assert!(g.accepts(&s("pick up the red cup and put it on the tray")));
         assert!(g.accepts(&s(
