@@ -263,10 +263,21 @@ fn instruction_rules(v: &Vocabulary, rules: &mut BTreeMap<&'static str, Expr>) {
         Expr::Alt(vec![Rule("object"), Expr::word("it")]),
         place,
     ])];
+    let verb_step = step[0].clone();
+    rules.insert("verb_step", verb_step);
+    // After a task name, `it` has nothing to refer to: a task name is followed by a step.
+    let mut first = vec![Expr::seq([
+        Rule("verb_step"),
+        Expr::opt(Expr::seq([Rule("conjunction"), Rule("later_step")])),
+    ])];
     if !v.tasks.is_empty() {
         rules.insert("task", Expr::phrases(&v.tasks));
         step.push(Rule("task"));
         later.push(Rule("task"));
+        first.push(Expr::seq([
+            Rule("task"),
+            Expr::opt(Expr::seq([Rule("conjunction"), Rule("step")])),
+        ]));
     }
     rules.insert("step", Expr::Alt(step));
     rules.insert("later_step", Expr::Alt(later));
@@ -282,8 +293,7 @@ fn instruction_rules(v: &Vocabulary, rules: &mut BTreeMap<&'static str, Expr>) {
         "instruction",
         Expr::seq([
             Expr::opt(Expr::word("please")),
-            Rule("step"),
-            Expr::opt(Expr::seq([Rule("conjunction"), Rule("later_step")])),
+            Expr::Alt(first),
             Expr::opt(Expr::seq([
                 Expr::word("while"),
                 Expr::word("holding"),
