@@ -48,7 +48,10 @@ fn story(run: &HumanRun) -> Vec<String> {
                     .unwrap_or("");
                 out.push(format!("{}: {object} {state}", e.agent));
             }
-            EventKind::Note { event, fields } if event == "collision" || event == "hear" => {
+            EventKind::Hear { text } => {
+                out.push(format!("{}: hear {text}", e.agent).trim_end().to_string());
+            }
+            EventKind::Note { event, fields } if event == "collision" => {
                 let text = fields.get("text").and_then(|t| t.as_str()).unwrap_or("");
                 out.push(
                     format!("{}: {event} {text}", e.agent)

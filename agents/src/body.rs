@@ -119,6 +119,12 @@ fn horizontal_extent(shape: &crate::shape::ObjectShape) -> f32 {
 
 impl SimBody {
     fn destination_in(&self, w: &World, leaf: &Leaf) -> Option<Point3<f32>> {
+        let spot = self.spot_in(w, leaf)?;
+        w.reaches(self.robot, &spot).then_some(spot)
+    }
+
+    /// Where `leaf`'s object goes, within this robot's reach or not.
+    fn spot_in(&self, w: &World, leaf: &Leaf) -> Option<Point3<f32>> {
         let o = w.object(&leaf.object)?;
         let half = w.objects[o].shape.height() / 2.0;
         let spot = match &leaf.target {
@@ -142,7 +148,7 @@ impl SimBody {
                 )?
             }
         };
-        w.reaches(self.robot, &spot).then_some(spot)
+        Some(spot)
     }
 }
 
@@ -150,7 +156,7 @@ impl Body for SimBody {
     fn capability(&self, object: &str) -> Option<Capability> {
         let mut w = lock(&self.world);
         let o = w.object(object)?;
-        if w.objects[o].held_by.is_some_and(|r| r != self.robot) {
+        if w.objects[o].held_by.is_some_and(|r| r != self.robot) || w.person_holds(o) {
             return Some(Capability {
                 distance_score: 0.0,
                 grasp_score: 0.0,
@@ -180,6 +186,11 @@ impl Body for SimBody {
         self.destination_in(&w, leaf)
     }
 
+    fn belongs(&self, leaf: &Leaf) -> Option<Point3<f32>> {
+        let w = lock(&self.world);
+        self.spot_in(&w, leaf)
+    }
+
     fn hold_pose(&self, object: &str) -> Option<Point3<f32>> {
         let w = lock(&self.world);
         let o = w.object(object)?;
@@ -198,7 +209,7 @@ impl Body for SimBody {
                     )));
                 }
                 let r = &w.robots[self.robot];
-                (to - r.gripper).norm() / r.profile.arm_speed
+                (to - r.gripper).norm() / r.profile.arm_speed * w.slowdown(self.robot)
             };
             SimBody::wait(seconds).await;
             lock(&self.world).move_gripper(self.robot, to);

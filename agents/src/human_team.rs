@@ -562,8 +562,7 @@ pub fn count_dialogues(events: &[Event]) -> (usize, usize) {
     let asked = events
         .iter()
         .filter(|e| {
-            matches!(&e.kind, EventKind::Note { event, fields } if event == "say"
-                && fields.get("text").and_then(|t| t.as_str()).is_some_and(|t| t.contains("Should I grab")))
+            matches!(&e.kind, EventKind::Say { text } if text.contains("Should I grab"))
         })
         .count();
     (collisions, asked)

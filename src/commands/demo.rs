@@ -56,5 +56,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         method: "bayes".into(),
         stop_distance: None,
         slow_distance: None,
+        disturb: None,
+        human: None,
     })
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod answer;
 pub mod bench;
 pub mod chaos;
 pub mod compare_metrics;
@@ -11,6 +12,8 @@ pub mod parse;
 pub mod run;
 pub mod run_human;
 pub mod show;
+pub mod speech;
+pub mod speech_teach;
 pub mod tasks;
 pub mod teach;
 pub mod trials;

@@ -111,8 +111,6 @@ pub fn timeline_text(trace: &Trace) -> String {
             EventKind::Note { event, fields } => {
                 let text = |k: &str| fields.get(k).and_then(|v| v.as_str()).unwrap_or("");
                 let said = match event.as_str() {
-                    "say" => Some(format!("says \"{}\"", text("text"))),
-                    "hear" => Some(format!("hears \"{}\"", text("text"))),
                     "intent" => Some(format!("is seen going for {}", text("object"))),
                     "collision" => Some(format!(
                         "collides with {} on {}",
@@ -125,6 +123,22 @@ pub fn timeline_text(trace: &Trace) -> String {
                     line(&mut out, e.t, agent, said);
                 }
             }
+            EventKind::Issue { issue } => {
+                line(
+                    &mut out,
+                    e.t,
+                    agent,
+                    format!("issue {issue} on {}", label(&labels)),
+                );
+            }
+            EventKind::Resolution { resolution } => line(
+                &mut out,
+                e.t,
+                agent,
+                format!("resolution {resolution} for {}", label(&labels)),
+            ),
+            EventKind::Say { text } => line(&mut out, e.t, agent, format!("says \"{text}\"")),
+            EventKind::Hear { text } => line(&mut out, e.t, agent, format!("hears \"{text}\"")),
             EventKind::Step { .. } | EventKind::Claim { .. } => {}
         }
     }

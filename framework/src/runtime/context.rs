@@ -81,4 +81,6 @@ pub(crate) struct AgentContext {
     pub human: Option<Arc<super::human::Link>>,
     /// How this agent settles a collision on a leaf it works on; `None`: the claim is refused.
     pub judge: Option<Arc<dyn super::human::CollisionJudge>>,
+    /// Fault recovery with a person, when the team was given it.
+    pub recovery: Option<Arc<super::recovery::Rig>>,
 }

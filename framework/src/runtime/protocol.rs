@@ -238,6 +238,9 @@ pub enum LeafMsg {
         /// The acquisition.
         acq: u64,
     },
+    /// The agent has no acquisition of this leaf under way (told to a restarted leaf): one
+    /// the leaf still keeps was given up while its mailbox was down, and the leaf is free.
+    NoAcquisition,
     /// The agent restarted while your claim for `acq` was open: tell it again how the claim
     /// was settled, if it was.
     Settled {
@@ -262,6 +265,9 @@ pub enum LeafMsg {
         /// Whether this agent goes on.
         keep: bool,
     },
+    /// From the agent: a dialogue settled this leaf's issue with `robot_retry`: the claim ends
+    /// without a failure and the leaf is free again, here and on every peer.
+    Retry,
 }
 
 /// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
@@ -352,4 +358,9 @@ pub enum AgentMsg {
     },
     /// Fault injection: make the agent's own actor fail.
     Fail,
+    /// The issue raised on leaf `leaf` was settled (what to do is in the agent's recovery rig).
+    Resolved {
+        /// The leaf.
+        leaf: NodeId,
+    },
 }

@@ -134,6 +134,7 @@ pub struct Team {
     observers: HashMap<String, Arc<dyn super::human::Observer>>,
     /// How robots settle collisions with observed members.
     judge: Option<Arc<dyn super::human::CollisionJudge>>,
+    recovery: Option<super::recovery::Recovery>,
 }
 
 impl Team {
@@ -156,6 +157,7 @@ impl Team {
             listener: None,
             observers: HashMap::new(),
             judge: None,
+            recovery: None,
         }
     }
 
@@ -254,6 +256,14 @@ impl Team {
     /// Calls `listener` with every event as it happens (for live output).
     pub fn listener(mut self, listener: Listener) -> Team {
         self.listener = Some(listener);
+        self
+    }
+
+    /// Watches every attempt at a leaf (but holds) for faults and talks each issue over with
+    /// a person (chapter 5): each agent runs `recovery`'s monitors and dialogue in actors of
+    /// its own (see [`recovery`](super::recovery)).
+    pub fn recovery(mut self, recovery: super::recovery::Recovery) -> Team {
+        self.recovery = Some(recovery);
         self
     }
 
@@ -555,6 +565,10 @@ impl Team {
                 } else {
                     self.judge.clone()
                 },
+                recovery: self
+                    .recovery
+                    .clone()
+                    .map(|r| Arc::new(super::recovery::Rig::new(r))),
             });
             let cell: AgentCell = AgentCore::new(&ctx);
             members.push(TeamMember { ctx, cell });

@@ -24,6 +24,8 @@ fn text(f: &serde_json::Map<String, serde_json::Value>) -> &str {
 fn seen(kind: &EventKind) -> Seen<'_> {
     match kind {
         EventKind::State { state, .. } => Seen::State(*state),
+        EventKind::Say { text } => Seen::Say(text),
+        EventKind::Hear { text } => Seen::Hear(text),
         EventKind::Note { event, fields } => match event.as_str() {
             "collision" => Seen::Collision,
             "say" => Seen::Say(text(fields)),

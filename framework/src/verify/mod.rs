@@ -45,9 +45,11 @@
 //! - **(g) collision**: a `collision` line is on a leaf its agent is working on; that agent's
 //!   next `say` asks the collision question and its next `hear` answers it, before any other
 //!   collision of its; after a `no`, the agent does not finish that leaf.
+//! - **(g) recovery**: every `issue` gets the one `resolution` figure 5.3 gives for the answers
+//!   heard, and the leaf ends as the resolution says (see the `recovery` rule file).
 //!
-//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`, `collision`) state each
-//! rule's details.
+//! The rule files (`leaves`, `then`, `or`, `hold`, `completion`, `collision`, `recovery`) state
+//! each rule's details.
 //! The whole check is one pass over the trace, then work linear in the number of attempts
 //! (times the tree's depth for the subtree rules).
 //!
@@ -73,6 +75,7 @@ mod completion;
 mod hold;
 mod leaves;
 mod or;
+mod recovery;
 mod run;
 mod then;
 mod verdict;
@@ -135,6 +138,7 @@ pub fn check_with(tree: &Tree, trace: &Trace, options: &Options) -> Verdict {
     if options.require_completion {
         completion::check(&run, &complete, &mut out);
     }
+    recovery::check(&run, options.require_completion, &mut out);
     out.sort_by_key(Violation::sort_key);
 
     let mut executions = vec![0; run.agents.len()];

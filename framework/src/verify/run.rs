@@ -241,6 +241,10 @@ impl<'a> Run<'a> {
                 | EventKind::AgentRestarted
                 | EventKind::Joined
                 | EventKind::Note { .. } => {}
+                | EventKind::Issue { .. }
+                | EventKind::Resolution { .. }
+                | EventKind::Say { .. }
+                | EventKind::Hear { .. } => {}
             }
         }
 

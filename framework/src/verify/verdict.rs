@@ -114,6 +114,9 @@ pub enum Rule {
     /// (g) A collision (a person going for the leaf a robot works on) gets one dialogue, and a
     /// "no" stops the robot.
     Collision,
+    /// (g) Fault recovery: every issue gets the one resolution figure 5.3 gives, and the leaf
+    /// ends as that resolution says.
+    Recovery,
 }
 
 impl fmt::Display for Rule {
@@ -127,6 +130,7 @@ impl fmt::Display for Rule {
             Rule::WhileHold => "e: WHILE hold",
             Rule::Completion => "f: completion",
             Rule::Collision => "g: collision",
+            Rule::Recovery => "g: recovery",
         })
     }
 }
@@ -345,6 +349,17 @@ pub enum Violation {
         /// What is wrong.
         why: String,
     },
+    /// (g) An issue or a resolution that breaks the fault-recovery rule.
+    Recovery {
+        /// The event concerned.
+        at: Moment,
+        /// Its agent.
+        agent: String,
+        /// The leaf's path.
+        path: Path,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 impl Violation {
@@ -367,6 +382,7 @@ impl Violation {
             }
             Incomplete { .. } | NotLearned { .. } | StillWorking { .. } => Rule::Completion,
             Collision { .. } => Rule::Collision,
+            Recovery { .. } => Rule::Recovery,
         }
     }
 
@@ -378,7 +394,8 @@ impl Violation {
             | LabelMismatch { at, .. }
             | BadTime { at, .. }
             | StrayFailure { at, .. }
-            | UnfoundedDone { at, .. } => at.index,
+            | UnfoundedDone { at, .. }
+            | Recovery { at, .. } => at.index,
             CarriedOutTwice { executions, .. } => executions.first().map_or(0, |e| e.start.index),
             SharedLeaf { second, .. } | AgentOverlap { second, .. } => second.start.index,
             ThenOrder { later, .. } => later.start.index,
@@ -415,6 +432,12 @@ impl fmt::Display for Violation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use Violation::*;
         match self {
+            Recovery {
+                at,
+                agent,
+                path,
+                problem,
+            } => write!(f, "{agent} at {at}: {path}: {problem}"),
             UnknownPath {
                 at,
                 agent,

@@ -110,14 +110,23 @@ impl Scribe {
 
     /// Records `event` with these extra fields (none may be `t`, `agent`, `path`, `state`).
     pub fn note(&self, event: &str, fields: Map<String, Value>) {
-        self.recorder.record(
-            &self.agent,
-            &self.path,
-            EventKind::Note {
+        let text = || {
+            fields
+                .get("text")
+                .and_then(Value::as_str)
+                .unwrap_or_default()
+                .to_string()
+        };
+        // A dialogue line is the same event whoever speaks it (fault recovery's too).
+        let kind = match event {
+            "say" => EventKind::Say { text: text() },
+            "hear" => EventKind::Hear { text: text() },
+            _ => EventKind::Note {
                 event: event.to_string(),
                 fields,
             },
-        );
+        };
+        self.recorder.record(&self.agent, &self.path, kind);
     }
 
     /// The same scribe writing at another node of the same agent.
