@@ -21,10 +21,16 @@ pub fn encode(envelope: &PeerEnvelope) -> Vec<u8> {
     bincode::serde::encode_to_vec(envelope, bincode::config::standard()).unwrap_or_default()
 }
 
-/// Decodes a peer message from the wire; trailing bytes are an error.
+/// The most a decoded message may take: no peer message comes near it, and a garbled length
+/// prefix cannot make the decoder allocate more (random bytes once asked for 127 PB).
+pub const MAX_MESSAGE_BYTES: usize = 1 << 20;
+
+/// Decodes a peer message from the wire; trailing bytes are an error, and so is a message that
+/// would take more than [`MAX_MESSAGE_BYTES`].
 pub fn decode(bytes: &[u8]) -> Result<PeerEnvelope, DecodeError> {
-    let (envelope, used) = bincode::serde::decode_from_slice(bytes, bincode::config::standard())
-        .map_err(|e| DecodeError(e.to_string()))?;
+    let config = bincode::config::standard().with_limit::<MAX_MESSAGE_BYTES>();
+    let (envelope, used) =
+        bincode::serde::decode_from_slice(bytes, config).map_err(|e| DecodeError(e.to_string()))?;
     if used != bytes.len() {
         return Err(DecodeError(format!(
             "{} bytes left over after the message",
@@ -37,8 +43,34 @@ pub fn decode(bytes: &[u8]) -> Result<PeerEnvelope, DecodeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
     use crate::runtime::{AgentIx, PeerMsg, PeerSnapshot, ProposalVerdict, Stamp};
     use crate::task::NodeId;
+
+    #[test]
+    fn a_garbled_length_is_refused_not_allocated() {
+        let envelope = PeerEnvelope {
+            from: AgentIx(1),
+            node: NodeId(4),
+            msg: PeerMsg::Claim(Stamp {
+                nanos: 7,
+                agent: "robot1".into(),
+            }),
+        };
+        let bytes = encode(&envelope);
+        let at = bytes
+            .windows(6)
+            .position(|w| w == b"robot1")
+            .expect("the name is in the bytes");
+        assert_eq!(bytes[at - 1], 6, "the name's length precedes it");
+        // The length becomes about 7 * 10^16 (varint: 0xFD, then a u64): without a limit the
+        // decoder would try to allocate that much and abort the process.
+        let mut garbled = bytes[..at - 1].to_vec();
+        garbled.push(0xFD);
+        garbled.extend_from_slice(&0x00FF_FFFF_FFFF_FFFFu64.to_le_bytes());
+        garbled.extend_from_slice(&bytes[at..]);
+        assert!(decode(&garbled).is_err());
+    }
 
     #[test]
     fn every_peer_message_round_trips() {
