@@ -159,7 +159,7 @@ fn stats(n: u64) -> anyhow::Result<()> {
     println!("makespan cost of one fault on the first leaf (answers: yes):");
     for (kind, c) in &costs {
         println!(
-            "  {kind:<26} +{:.2} s on average over {} runs",
+            "  {kind:<26} {:+.2} s on average over {} runs",
             c.extra / c.runs.max(1) as f64,
             c.runs
         );
