@@ -394,17 +394,7 @@ impl Watch {
         name: &str,
         view: &dyn SensorView,
     ) -> Result<Option<Raised>, StepOrderError> {
-        let Some(step) = self.next else {
-            return Err(StepOrderError::PastTheEnd(name.to_string()));
-        };
-        if step.event() != name {
-            return Err(StepOrderError::Unexpected {
-                expected: step,
-                got: name.to_string(),
-            });
-        }
-        self.next = step.next();
-        if let Some(raised) = self.observe(step, Phase::Finished, view) {
+        if let Some(raised) = self.finished(name, view)? {
             return Ok(Some(raised));
         }
         Ok(match self.next {
