@@ -561,9 +561,7 @@ pub fn count_dialogues(events: &[Event]) -> (usize, usize) {
     let collisions = events.iter().filter(|e| note(e, "collision")).count();
     let asked = events
         .iter()
-        .filter(|e| {
-            matches!(&e.kind, EventKind::Say { text } if text.contains("Should I grab"))
-        })
+        .filter(|e| matches!(&e.kind, EventKind::Say { text } if text.contains("Should I grab")))
         .count();
     (collisions, asked)
 }

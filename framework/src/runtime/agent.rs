@@ -860,6 +860,18 @@ fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId
         t.abort();
     }
     ctx.body.halt();
+    core.held = false;
+    core.release = None;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
+    let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
+    tokio::spawn(async move {
+        body.withdraw().await;
+        slot.tell(AgentMsg::Withdrawn { leaf });
+    });
+}
+
 /// A dialogue settled the issue of the attempt at `leaf` under way: the agent does what the
 /// settlement says (the arm goes on, another behaviour finishes the leaf, the leaf is done, or
 /// it goes back for anyone to take again).

@@ -241,7 +241,7 @@ impl<'a> Run<'a> {
                 | EventKind::AgentRestarted
                 | EventKind::Joined
                 | EventKind::Note { .. } => {}
-                | EventKind::Issue { .. }
+                EventKind::Issue { .. }
                 | EventKind::Resolution { .. }
                 | EventKind::Say { .. }
                 | EventKind::Hear { .. } => {}
