@@ -126,6 +126,14 @@ pub enum EventKind {
         /// What it heard (`yes` or `no`).
         text: String,
     },
+    /// Any other event, with its own fields: `intent`, `collision`,
+    /// `separation`... (its JSON line is `{"t", "agent", "path", "event", ...fields}`).
+    Note {
+        /// The event's name (the `"event"` value).
+        event: String,
+        /// Its other fields.
+        fields: Map<String, Value>,
+    },
 }
 
 impl Event {
@@ -187,6 +195,14 @@ impl Event {
                 m.insert("event".into(), json!("hear"));
                 m.insert("text".into(), json!(text));
             }
+            EventKind::Note { event, fields } => {
+                m.insert("event".into(), json!(event));
+                for (k, v) in fields {
+                    if !matches!(k.as_str(), "t" | "agent" | "path" | "event" | "state") {
+                        m.insert(k.clone(), v.clone());
+                    }
+                }
+            }
         }
         Value::Object(m)
     }
@@ -239,7 +255,15 @@ impl Event {
                 },
                 "say" => EventKind::Say { text: s("text")? },
                 "hear" => EventKind::Hear { text: s("text")? },
-                _ => return None,
+                other => EventKind::Note {
+                    event: other.to_string(),
+                    fields: v
+                        .as_object()?
+                        .iter()
+                        .filter(|(k, _)| !matches!(k.as_str(), "t" | "agent" | "path" | "event"))
+                        .map(|(k, v)| (k.clone(), v.clone()))
+                        .collect(),
+                },
             }
         };
         Some(Event {

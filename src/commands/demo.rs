@@ -51,8 +51,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         monitor_wait: None,
         progress: false,
         no_progress: false,
-        disturb: None,
+        person: None,
         answers: None,
+        method: "bayes".into(),
+        stop_distance: None,
+        slow_distance: None,
+        disturb: None,
         human: None,
     })
 }

@@ -10,6 +10,7 @@ pub mod learn;
 pub mod monitor;
 pub mod parse;
 pub mod run;
+pub mod run_human;
 pub mod show;
 pub mod speech;
 pub mod speech_teach;

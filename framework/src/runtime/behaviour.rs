@@ -77,6 +77,15 @@ pub trait Body: Send + Sync + 'static {
     /// The agent died or was stopped mid-motion: the arm stops where it is and lets go of what
     /// it holds (it rests where the world puts it). Called once; the default does nothing.
     fn halt(&self) {}
+    /// The arm was stopped (after a collision, the leaf left to someone else): it backs away
+    /// from where it was working, taking the time that takes. The default does nothing.
+    fn withdraw(&self) -> BoxFuture<'_, ()> {
+        Box::pin(async {})
+    }
+    /// While `still` is true the arm stays where it is (the robot is asking a person something
+    /// about what it is doing); motions under way resume when it turns false. The default does
+    /// nothing.
+    fn hold_still(&self, _still: bool) {}
     /// The best [`Body::capability`] this body could have for `object` wherever its arm is,
     /// while the object stays where it is: the grasp score and reach as now, the distance
     /// score as high as moving the arm could make it. `None` (the default) when the body

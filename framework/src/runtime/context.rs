@@ -77,6 +77,10 @@ pub(crate) struct AgentContext {
     pub agent: Arc<AgentSlot>,
     /// Injected node failures, if any.
     pub panics: Option<PanicDice>,
+    /// An observed agent's link to its observer (a person's agent); `None` for a robot.
+    pub human: Option<Arc<super::human::Link>>,
+    /// How this agent settles a collision on a leaf it works on; `None`: the claim is refused.
+    pub judge: Option<Arc<dyn super::human::CollisionJudge>>,
     /// Fault recovery with a person, when the team was given it.
     pub recovery: Option<Arc<super::recovery::Rig>>,
 }

@@ -240,7 +240,8 @@ impl<'a> Run<'a> {
                 | EventKind::Restarted
                 | EventKind::AgentRestarted
                 | EventKind::Joined
-                | EventKind::Issue { .. }
+                | EventKind::Note { .. } => {}
+                EventKind::Issue { .. }
                 | EventKind::Resolution { .. }
                 | EventKind::Say { .. }
                 | EventKind::Hear { .. } => {}
