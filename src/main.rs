@@ -20,9 +20,11 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+// `grove run` has many flags; the command is parsed once per process.
+#[allow(clippy::large_enum_variant)]
 enum Command {
     /// Carry a task out with a team of simulated robots.
-    Run(commands::run::Args),
+    Run(Box<commands::run::Args>),
     /// Run a scenario with the distance-only and the distance-and-grasp metric (section 7.2).
     CompareMetrics(commands::compare_metrics::Args),
     /// Run the tea-time task with two robots and draw its timing diagram.
@@ -33,6 +35,8 @@ enum Command {
     Show(commands::show::Args),
     /// Turn one English instruction into a task tree.
     Parse(commands::parse::Args),
+    /// Hear a spoken yes or no from a WAV file (feature `speech`).
+    Answer(commands::answer::Args),
     /// Teach tasks by a dialogue (interactive, or from a script of the human's lines).
     Teach(commands::teach::Args),
     /// List the tasks stored in the task library.
@@ -66,12 +70,13 @@ fn main() -> ExitCode {
         )
         .init();
     let result = match cli.command {
-        Command::Run(args) => commands::run::run(args),
+        Command::Run(args) => commands::run::run(*args),
         Command::CompareMetrics(args) => commands::compare_metrics::run(args),
         Command::Demo(args) => commands::demo::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Show(args) => commands::show::run(args),
         Command::Parse(args) => commands::parse::run(args),
+        Command::Answer(args) => commands::answer::run(args),
         Command::Teach(args) => commands::teach::run(args),
         Command::Tasks(args) => commands::tasks::run(args),
         Command::Learn(args) => commands::learn::run(args),

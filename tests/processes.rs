@@ -188,6 +188,20 @@ fn in_process_only_options_are_refused_with_processes() {
     let out = grove(&["run", "--task", TEA, "--processes", "--team", "a/b"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("a/b"));
+    let out = grove(&[
+        "run",
+        "--task",
+        TEA,
+        "--processes",
+        "--robots",
+        "human,baxter",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("a person in the team") && err.contains("one process"),
+        "{err}"
+    );
 }
 
 /// Two network namespaces joined by a veth pair, removed on drop.

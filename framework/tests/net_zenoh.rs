@@ -359,18 +359,29 @@ async fn measure(
             },
         );
     }
-    while eb.got.load(std::sync::atomic::Ordering::Relaxed) < before + n {
-        tokio::task::yield_now().await;
-        if t0.elapsed() > Duration::from_secs(120) {
+    // Until all arrived, or none for a second (a lost frame is the gateway's to resend).
+    let (mut last, mut last_t) = (before, t0.elapsed());
+    loop {
+        let got = eb.got.load(std::sync::atomic::Ordering::Relaxed);
+        if got >= before + n {
+            last_t = t0.elapsed();
+            last = got;
             break;
         }
+        if got != last {
+            (last, last_t) = (got, t0.elapsed());
+        } else if t0.elapsed() - last_t > Duration::from_secs(1) {
+            break;
+        }
+        tokio::task::yield_now().await;
     }
-    let secs = t0.elapsed().as_secs_f64();
+    let delivered = last - before;
     println!(
-        "{label}: claim round trip median {:.1} µs, p99 {:.1} µs; {:.0} frames/s one way",
+        "{label}: claim round trip median {:.1} µs, p99 {:.1} µs; {:.0} frames/s one way \
+         ({delivered} of {n} delivered)",
         rtts[rtts.len() / 2],
         rtts[rtts.len() * 99 / 100],
-        n as f64 / secs
+        delivered as f64 / last_t.as_secs_f64()
     );
 }
 

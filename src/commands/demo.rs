@@ -52,5 +52,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         progress: false,
         no_progress: false,
         distributed: Default::default(),
+        person: None,
+        answers: None,
+        method: "bayes".into(),
+        stop_distance: None,
+        slow_distance: None,
+        disturb: None,
+        human: None,
     })
 }

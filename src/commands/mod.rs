@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod agent;
+pub mod answer;
 pub mod bench;
 pub mod chaos;
 pub mod compare_metrics;
@@ -10,7 +11,10 @@ pub mod learn;
 pub mod monitor;
 pub mod parse;
 pub mod run;
+pub mod run_human;
 pub mod show;
+pub mod speech;
+pub mod speech_teach;
 pub mod tasks;
 pub mod teach;
 pub mod trials;

@@ -76,6 +76,24 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
             );
         }
     }
+    let people = [
+        (args.disturb.is_some(), "--disturb"),
+        (args.answers.is_some(), "--answers"),
+        (args.human.is_some(), "--human"),
+        (args.person.is_some(), "--person"),
+        (
+            crate::commands::run_human::wanted(args)?,
+            "a person in the team",
+        ),
+    ];
+    for (given, what) in people {
+        if given {
+            anyhow::bail!(
+                "{what}: runs with people (fault recovery, a person in the team) are in one \
+                 process for now; leave out --processes"
+            );
+        }
+    }
     Ok(())
 }
 

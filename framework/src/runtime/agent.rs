@@ -18,8 +18,12 @@
 
 use super::behaviour::{Act, Failure, Outcome};
 use super::context::AgentContext;
+use super::node::plan::PlanKind;
 use super::node::{lock, CoreCell, NodeActor, NodeArgs, NodeCore, RoleState};
 use super::protocol::{AgentMsg, LeafMsg, NodeMsg};
+use super::recovery::gate::{Gate, GatedBody};
+use super::recovery::rig::{hold, Which};
+use super::recovery::{Rig, Then};
 use super::supervise::{RestartLimit, RestartLog};
 use super::team::TeamMsg;
 use crate::task::NodeId;
@@ -87,6 +91,13 @@ pub(crate) struct AgentCore {
     restarts: RestartLog,
     /// How many actors this agent has had (more than one: it was restarted).
     incarnation: u32,
+    /// An observed agent (a person's): its leaves are taken on what its observer sees, never
+    /// by a decision round.
+    observed: bool,
+    /// The observer's task, to stop it when the agent dies or the run ends.
+    observer_task: Option<AbortHandle>,
+    /// Fault recovery's rig (its monitor and dialogue actors), if the team has it.
+    rig: Option<Arc<Rig>>,
 }
 
 /// The cell holding an agent's kept state.
@@ -126,6 +137,9 @@ impl AgentCore {
             root_done: false,
             restarts: RestartLog::default(),
             incarnation: 0,
+            observed: ctx.human.is_some(),
+            observer_task: None,
+            rig: ctx.recovery.clone(),
         }))
     }
 
@@ -138,8 +152,14 @@ impl AgentCore {
             }
         }
         self.by_actor.clear();
+        if let Some(rig) = &self.rig {
+            rig.stop_all();
+        }
         if behaviour_too {
             if let Some(t) = self.task.take() {
+                t.abort();
+            }
+            if let Some(t) = self.observer_task.take() {
                 t.abort();
             }
         }
@@ -171,7 +191,7 @@ impl AgentCore {
 
     /// Starts a decision round: the root asks its active subtrees for their best leaf.
     fn decide(&mut self) {
-        if self.root_done || self.nodes.is_empty() {
+        if self.root_done || self.nodes.is_empty() || self.observed {
             self.arm = Arm::Idle;
             return;
         }
@@ -238,6 +258,7 @@ impl Actor for AgentActor {
                 }
             }
         }
+        Rig::spawn_all(&args.ctx, &myself).await?;
         // Who is in the team now: news of arrivals and deaths before this actor was there to
         // hear them (or while it was down) is in the gateway.
         args.ctx.holds.set_live(&args.ctx.gateway.live_peers());
@@ -283,11 +304,15 @@ impl Actor for AgentActor {
             if core.root_done {
                 let _ = state.team.cast(TeamMsg::RootDone(state.ctx.ix));
             }
+            if let Some(rig) = &core.rig {
+                rig.repeat(&myself);
+            }
         } else {
             if state.late {
                 core.tell_all(|| NodeMsg::Resync);
             }
             core.tell(NodeId(0), NodeMsg::Activation(true));
+            super::human::start_observer(&mut core.observer_task, &state.ctx);
         }
         Ok(())
     }
@@ -311,6 +336,7 @@ impl Actor for AgentActor {
     ) -> Result<(), ActorProcessingErr> {
         let ctx = state.ctx.clone();
         let mut core = lock_agent(&state.cell);
+        tracing::trace!(agent = %ctx.name, arm = ?core.arm, ?msg, "agent message");
         match msg {
             AgentMsg::Wake => {
                 if core.arm == Arm::Idle {
@@ -353,6 +379,7 @@ impl Actor for AgentActor {
                 if let Arm::Acquiring { acq: a, leaf } = core.arm {
                     if a == acq {
                         core.tell(leaf, NodeMsg::Leaf(LeafMsg::Abandon { acq }));
+                        super::human::tell_news(&ctx, super::human::News::Lost(leaf));
                         core.refused(&ctx);
                     }
                 }
@@ -360,10 +387,15 @@ impl Actor for AgentActor {
             AgentMsg::ClaimSettled { acq, won } => {
                 if let Arm::Claiming { acq: a, leaf } = core.arm {
                     if a == acq {
-                        if won {
+                        if won && core.observed {
+                            core.futile = 0;
+                            core.arm = Arm::Working { leaf };
+                            super::human::tell_news(&ctx, super::human::News::Won(leaf));
+                        } else if won {
                             core.futile = 0;
                             perform(&mut core, &state.cell, &ctx, leaf);
                         } else {
+                            super::human::tell_news(&ctx, super::human::News::Lost(leaf));
                             core.refused(&ctx);
                         }
                     }
@@ -442,8 +474,22 @@ impl Actor for AgentActor {
                 ctx.holds.set_present(peer, true);
                 core.tell_all(|| NodeMsg::PeerJoined(peer));
             }
+            AgentMsg::Sighting(sighting) => sighted(&mut core, &ctx, sighting),
+            AgentMsg::Collision { leaf, with } => {
+                collision(&core, &ctx, leaf, with);
+            }
+            AgentMsg::CollisionSettled { leaf, keep } => {
+                collision_settled(&mut core, &ctx, leaf, keep);
+            }
+            AgentMsg::Withdrawn { leaf } => {
+                if core.arm == (Arm::Working { leaf }) {
+                    core.arm = Arm::Idle;
+                    core.decide();
+                }
+            }
             AgentMsg::InjectFault { node } => core.tell(node, NodeMsg::Fault),
             AgentMsg::Fail => return Err("injected agent fault".into()),
+            AgentMsg::Resolved { leaf } => settled(&mut core, &state.cell, &ctx, leaf),
         }
         Ok(())
     }
@@ -455,6 +501,23 @@ impl Actor for AgentActor {
         state: &mut AgentHandle,
     ) -> Result<(), ActorProcessingErr> {
         if let SupervisionEvent::ActorFailed(cell, error) = event {
+            let recovery = {
+                let mut core = lock_agent(&state.cell);
+                match core.by_actor.contains_key(&cell.get_id()) {
+                    true => None,
+                    false => {
+                        let which = core.rig.as_ref().and_then(|r| r.owns(cell.get_id()));
+                        let now = tokio::time::Instant::now();
+                        Some((
+                            which,
+                            which.is_some() && core.restarts.allow(now, &state.limit),
+                        ))
+                    }
+                }
+            };
+            if let Some((which, allowed)) = recovery {
+                return restart_recovery(&myself, state, which, allowed, &error.to_string()).await;
+            }
             let id = {
                 let mut core = lock_agent(&state.cell);
                 let Some(id) = core.by_actor.remove(&cell.get_id()) else {
@@ -502,14 +565,46 @@ async fn spawn_node(
 /// Starts the behaviour of `leaf` on the arm.
 fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf: NodeId) {
     let plan = ctx.plan.node(leaf);
-    let super::node::plan::PlanKind::Leaf {
-        leaf: leaf_data,
-        behaviour,
-        ..
-    } = &plan.kind
-    else {
+    let super::node::plan::PlanKind::Leaf { behaviour, .. } = &plan.kind else {
         return;
     };
+    // A new attempt: watched for faults (but a hold), by a gate of its own.
+    let gate = match &ctx.recovery {
+        Some(rig) if !behaviour.holds() => Some(Gate::new(
+            rig.clone(),
+            leaf,
+            plan_leaf(ctx, leaf),
+            plan.path.clone(),
+            ctx.name.clone(),
+            ctx.recorder.clone(),
+            ctx.agent.clone(),
+        )),
+        _ => None,
+    };
+    if let Some(rig) = &ctx.recovery {
+        *hold(&rig.current) = gate.clone();
+    }
+    perform_with(core, cell, ctx, leaf, behaviour.clone(), gate);
+}
+
+/// The leaf data of leaf node `leaf`.
+fn plan_leaf(ctx: &AgentContext, leaf: NodeId) -> crate::task::Leaf {
+    match &ctx.plan.node(leaf).kind {
+        super::node::plan::PlanKind::Leaf { leaf, .. } => leaf.clone(),
+        super::node::plan::PlanKind::Goal { .. } => crate::task::Leaf::bare(""),
+    }
+}
+
+/// Starts `behaviour` on the arm for `leaf`, behind `gate` when the attempt is watched.
+fn perform_with(
+    core: &mut AgentCore,
+    cell: &AgentCell,
+    ctx: &Arc<AgentContext>,
+    leaf: NodeId,
+    behaviour: Arc<dyn super::behaviour::Behaviour>,
+    gate: Option<Arc<Gate>>,
+) {
+    let leaf_data = plan_leaf(ctx, leaf);
     core.arm = Arm::Working { leaf };
     core.held = false;
     core.unreported_end = None;
@@ -517,8 +612,11 @@ fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
     let (tx, rx) = watch::channel(false);
     core.release = Some(tx);
     let steps = {
-        let ctx = ctx.clone();
+        let (ctx, gate) = (ctx.clone(), gate.clone());
         Arc::new(move |step: &str| {
+            if let Some(gate) = &gate {
+                gate.step(step);
+            }
             ctx.recorder.record(
                 &ctx.name,
                 &ctx.plan.node(leaf).path,
@@ -535,7 +633,14 @@ fn perform(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
             slot.tell(AgentMsg::Holding { leaf });
         })
     };
-    let act = Act::new(leaf_data.clone(), ctx.body.clone(), steps, holding, rx);
+    let body: Arc<dyn super::behaviour::Body> = match gate {
+        Some(gate) => Arc::new(GatedBody {
+            inner: ctx.body.clone(),
+            gate,
+        }),
+        None => ctx.body.clone(),
+    };
+    let act = Act::new(leaf_data, body, steps, holding, rx);
     let job = tokio::spawn(behaviour.perform(act));
     core.task = Some(job.abort_handle());
     let (cell, slot) = (cell.clone(), ctx.agent.clone());
@@ -615,6 +720,13 @@ async fn restart_node(
             let _ = actor.cast(NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
         }
     }
+    // An abandonment told while a leaf was down was lost with its mailbox: a leaf the arm is
+    // not acquiring or claiming hears that no acquisition of it is under way.
+    let on_it = matches!(core.arm,
+        Arm::Acquiring { leaf, .. } | Arm::Claiming { leaf, .. } if leaf == id);
+    if !on_it && matches!(plan.kind, PlanKind::Leaf { .. }) {
+        let _ = actor.cast(NodeMsg::Leaf(LeafMsg::NoAcquisition));
+    }
     // A decision round or an acquisition may have lost a message in the failed mailbox:
     // start over. Claims and behaviours carry on (the node's resync repeats claims).
     match core.arm {
@@ -630,5 +742,213 @@ async fn restart_node(
         }
         _ => {}
     }
+    Ok(())
+}
+
+/// An observed agent's observer saw its person do something: the arm's cycle follows.
+fn sighted(core: &mut AgentCore, ctx: &Arc<AgentContext>, sighting: super::human::Sighting) {
+    use super::human::{News, Sighting};
+    match sighting {
+        Sighting::Intent(leaf) => {
+            match core.arm {
+                Arm::Idle | Arm::Deciding { .. } => {}
+                Arm::Working { leaf: other } if other != leaf => {
+                    // The person went from one object to another without finishing it.
+                    core.tell(other, NodeMsg::Leaf(LeafMsg::Withdraw));
+                }
+                Arm::Working { .. } => return,
+                Arm::Acquiring { leaf: l, .. } | Arm::Claiming { leaf: l, .. } => {
+                    if l != leaf {
+                        super::human::tell_news(ctx, News::Lost(leaf));
+                    }
+                    return;
+                }
+            }
+            let Some(plan) = ctx.plan.nodes.get(leaf.0 as usize) else {
+                return;
+            };
+            if let super::node::plan::PlanKind::Leaf { leaf: l, .. } = &plan.kind {
+                let mut fields = serde_json::Map::new();
+                fields.insert("object".into(), serde_json::json!(l.object));
+                ctx.recorder.record(
+                    &ctx.name,
+                    &plan.path,
+                    EventKind::Note {
+                        event: "intent".into(),
+                        fields,
+                    },
+                );
+            }
+            core.acq += 1;
+            let acq = core.acq;
+            core.arm = Arm::Acquiring { acq, leaf };
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Start { acq }));
+        }
+        Sighting::Handling(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Handled));
+            }
+        }
+        Sighting::Finished(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(Outcome::Done)));
+                core.ended = Some((leaf, Outcome::Done));
+                core.arm = Arm::Idle;
+            }
+        }
+        Sighting::Left(leaf) => {
+            if core.arm == (Arm::Working { leaf }) {
+                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Withdraw));
+                core.arm = Arm::Idle;
+            }
+        }
+    }
+}
+
+/// A leaf this agent works on met a peer's claim: the collision judge settles it (the answer
+/// comes back as `CollisionSettled`); with no judge, or the arm elsewhere, the agent goes on.
+fn collision(core: &AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, with: String) {
+    // A behaviour that has just ended (its end not yet handled) leaves nothing to settle.
+    let ended = core
+        .unreported_end
+        .as_ref()
+        .is_some_and(|(l, _)| *l == leaf);
+    let (Some(judge), true, false) = (&ctx.judge, core.arm == (Arm::Working { leaf }), ended)
+    else {
+        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
+        return;
+    };
+    let plan = ctx.plan.node(leaf);
+    let mut fields = serde_json::Map::new();
+    fields.insert("with".into(), serde_json::json!(with));
+    ctx.recorder.record(
+        &ctx.name,
+        &plan.path,
+        EventKind::Note {
+            event: "collision".into(),
+            fields,
+        },
+    );
+    let super::node::plan::PlanKind::Leaf { leaf: l, .. } = &plan.kind else {
+        return;
+    };
+    let call = super::human::CollisionCall {
+        robot: ctx.name.clone(),
+        with,
+        leaf: l.clone(),
+        path: plan.path.clone(),
+        scribe: super::human::Scribe::new(ctx.recorder.clone(), &ctx.name, plan.path.clone()),
+    };
+    let answer = judge.settle(call);
+    ctx.body.hold_still(true);
+    let slot = ctx.agent.clone();
+    tokio::spawn(async move {
+        let keep = answer.await;
+        slot.tell(AgentMsg::CollisionSettled { leaf, keep });
+    });
+}
+
+/// The collision on `leaf` is settled: go on, or stop — the behaviour stopped, what the
+/// gripper held let go, the arm withdrawn — and leave the leaf to the peer.
+fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, keep: bool) {
+    ctx.body.hold_still(false);
+    if keep || core.arm != (Arm::Working { leaf }) {
+        core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: true }));
+        return;
+    }
+    if let Some(t) = core.task.take() {
+        t.abort();
+    }
+    ctx.body.halt();
+    core.held = false;
+    core.release = None;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
+    let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
+    tokio::spawn(async move {
+        body.withdraw().await;
+        slot.tell(AgentMsg::Withdrawn { leaf });
+    });
+}
+
+/// A dialogue settled the issue of the attempt at `leaf` under way: the agent does what the
+/// settlement says (the arm goes on, another behaviour finishes the leaf, the leaf is done, or
+/// it goes back for anyone to take again).
+fn settled(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf: NodeId) {
+    let Some(rig) = ctx.recovery.clone() else {
+        return;
+    };
+    let Some((l, settlement)) = hold(&rig.unacted).take() else {
+        return;
+    };
+    if l != leaf || core.arm != (Arm::Working { leaf }) {
+        return;
+    }
+    let outcome = match settlement.then {
+        Then::Resume => return,
+        Then::Replace(behaviour) => {
+            if let Some(t) = core.task.take() {
+                t.abort();
+            }
+            let gate = hold(&rig.current).clone();
+            perform_with(core, cell, ctx, leaf, behaviour, gate);
+            return;
+        }
+        Then::Done => Some(super::behaviour::Outcome::Done),
+        Then::Retry => None,
+    };
+    if let Some(t) = core.task.take() {
+        t.abort();
+    }
+    *hold(&rig.current) = None;
+    core.held = false;
+    core.release = None;
+    core.unreported_end = None;
+    core.unreported_hold = None;
+    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
+    let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
+    tokio::spawn(async move {
+        body.withdraw().await;
+        slot.tell(AgentMsg::Withdrawn { leaf });
+    });
+    match outcome {
+        Some(outcome) => {
+            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
+            core.ended = Some((leaf, outcome));
+        }
+        None => core.tell(leaf, NodeMsg::Leaf(LeafMsg::Retry)),
+    }
+    core.arm = Arm::Idle;
+    core.decide();
+}
+
+/// A failed actor that is not a node: the monitor or dialogue actor of fault recovery
+/// (`which`) is restarted over its kept state, if the agent's restart limit `allowed` it.
+async fn restart_recovery(
+    myself: &ActorRef<AgentMsg>,
+    state: &AgentHandle,
+    which: Option<Which>,
+    allowed: bool,
+    error: &str,
+) -> Result<(), ActorProcessingErr> {
+    let (Some(which), Some(rig)) = (which, state.ctx.recovery.clone()) else {
+        return Ok(());
+    };
+    if !allowed {
+        return Err(format!(
+            "the {which:?} actor failed {} times within {:?}, the last time with: {error}",
+            state.limit.max + 1,
+            state.limit.within
+        )
+        .into());
+    }
+    tracing::warn!(agent = %state.ctx.name, actor = ?which, error, "recovery actor failed; restarting it with its state");
+    state.ctx.recorder.record(
+        &state.ctx.name,
+        &crate::task::Path::root(),
+        EventKind::Restarted,
+    );
+    Rig::spawn(&state.ctx, &rig, which, myself.get_cell()).await?;
     Ok(())
 }

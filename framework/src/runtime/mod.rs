@@ -107,10 +107,13 @@ pub mod codec;
 mod context;
 mod gateway;
 mod holds;
+pub mod human;
 mod ideal;
 mod node;
+mod offers;
 mod protocol;
 mod record;
+pub mod recovery;
 mod rules;
 mod supervise;
 mod supervisor;
@@ -128,6 +131,8 @@ pub use protocol::{
     PeerSnapshot, ProposalVerdict, Stamp,
 };
 pub use record::{Clock, Listener, Recorder};
+
+pub use recovery::{AttemptWatch, FaultWatch, Recovery, Resolver, Settlement, Speaker, Talk, Then};
 pub use rules::{ChildStatus, GoalRule, GoalView, RuleBook};
 pub use supervise::RestartLimit;
 pub use supervisor::Stall;

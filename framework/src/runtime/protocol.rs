@@ -238,6 +238,9 @@ pub enum LeafMsg {
         /// The acquisition.
         acq: u64,
     },
+    /// The agent has no acquisition of this leaf under way (told to a restarted leaf): one
+    /// the leaf still keeps was given up while its mailbox was down, and the leaf is free.
+    NoAcquisition,
     /// The agent restarted while your claim for `acq` was open: tell it again how the claim
     /// was settled, if it was.
     Settled {
@@ -250,6 +253,21 @@ pub enum LeafMsg {
     HoldStarted,
     /// From the parent: the hold may end.
     ReleaseHold,
+    /// An observed agent's person has the object in hand: the won claim turns `working`.
+    Handled,
+    /// The agent's claim on this leaf ends without the leaf done and without counting as a
+    /// failure (the person left it, or the robot stopped after a collision): released to the
+    /// peers, the leaf free again.
+    Withdraw,
+    /// The collision on this leaf is settled: `keep` refuses the colliding claim (this agent
+    /// goes on); otherwise this agent withdraws and grants it.
+    Contest {
+        /// Whether this agent goes on.
+        keep: bool,
+    },
+    /// From the agent: a dialogue settled this leaf's issue with `robot_retry`: the claim ends
+    /// without a failure and the leaf is free again, here and on every peer.
+    Retry,
 }
 
 /// The mailbox of an agent actor: its node actors' reports, its arm's, and peer traffic.
@@ -312,6 +330,27 @@ pub enum AgentMsg {
     PeerGone(AgentIx),
     /// From the gateway: this peer joined the team.
     PeerJoined(AgentIx),
+    /// From an observed agent's observer: what the person did.
+    Sighting(super::human::Sighting),
+    /// From a leaf at work: a peer (named `with`) went for it too; settle the collision.
+    Collision {
+        /// The leaf.
+        leaf: NodeId,
+        /// The peer's name.
+        with: String,
+    },
+    /// The collision on `leaf` is settled: `keep` when this agent goes on.
+    CollisionSettled {
+        /// The leaf.
+        leaf: NodeId,
+        /// Whether this agent goes on.
+        keep: bool,
+    },
+    /// The arm, stopped after a collision, has withdrawn from `leaf`'s object.
+    Withdrawn {
+        /// The leaf.
+        leaf: NodeId,
+    },
     /// Fault injection: make the node at `node` fail.
     InjectFault {
         /// The node.
@@ -319,4 +358,9 @@ pub enum AgentMsg {
     },
     /// Fault injection: make the agent's own actor fail.
     Fail,
+    /// The issue raised on leaf `leaf` was settled (what to do is in the agent's recovery rig).
+    Resolved {
+        /// The leaf.
+        leaf: NodeId,
+    },
 }

@@ -141,6 +141,11 @@ pub struct Team {
     rejoin: bool,
     clock: Clock,
     linger: Option<Linger>,
+    /// Observed members (people), by name, with what drives them.
+    observers: HashMap<String, Arc<dyn super::human::Observer>>,
+    /// How robots settle collisions with observed members.
+    judge: Option<Arc<dyn super::human::CollisionJudge>>,
+    recovery: Option<super::recovery::Recovery>,
 }
 
 impl Team {
@@ -166,6 +171,9 @@ impl Team {
             rejoin: false,
             clock: Clock::Runtime,
             linger: None,
+            observers: HashMap::new(),
+            judge: None,
+            recovery: None,
         }
     }
 
@@ -212,6 +220,31 @@ impl Team {
             body,
         });
         self
+    }
+
+    /// Adds an observed member (a person): its leaves are driven by what `observer` sees it do,
+    /// never by decisions of its own (see [`super::human`]).
+    pub fn observed_member(
+        mut self,
+        name: impl Into<String>,
+        body: Arc<dyn Body>,
+        observer: Arc<dyn super::human::Observer>,
+    ) -> Team {
+        let name = name.into();
+        self.observers.insert(name.clone(), observer);
+        self.member(name, body)
+    }
+
+    /// Robots settle a collision (an observed member going for the leaf they work on) with
+    /// `judge`; without one the member's claim is refused.
+    pub fn collisions(mut self, judge: Arc<dyn super::human::CollisionJudge>) -> Team {
+        self.judge = Some(judge);
+        self
+    }
+
+    /// Whether the member named `name` is observed (a person).
+    pub fn is_observed(&self, name: &str) -> bool {
+        self.observers.contains_key(name)
     }
 
     /// Delays every peer message by a seeded random time in `[min, max]`.
@@ -275,6 +308,14 @@ impl Team {
     /// Calls `listener` with every event as it happens (for live output).
     pub fn listener(mut self, listener: Listener) -> Team {
         self.listener = Some(listener);
+        self
+    }
+
+    /// Watches every attempt at a leaf (but holds) for faults and talks each issue over with
+    /// a person (chapter 5): each agent runs `recovery`'s monitors and dialogue in actors of
+    /// its own (see [`recovery`](super::recovery)).
+    pub fn recovery(mut self, recovery: super::recovery::Recovery) -> Team {
+        self.recovery = Some(recovery);
         self
     }
 
@@ -579,6 +620,19 @@ impl Team {
                 panics: self
                     .node_panics
                     .map(|(p, seed)| PanicDice::new(p, seed ^ (0x51_7cc1_b727 * (i as u64 + 1)))),
+                human: self
+                    .observers
+                    .get(&member.name)
+                    .map(|o| Arc::new(super::human::Link::new(o.clone(), plan.nodes.len()))),
+                judge: if self.observers.contains_key(&member.name) {
+                    None
+                } else {
+                    self.judge.clone()
+                },
+                recovery: self
+                    .recovery
+                    .clone()
+                    .map(|r| Arc::new(super::recovery::Rig::new(r))),
             });
             let cell: AgentCell = AgentCore::new(&ctx);
             members.push(TeamMember { ctx, cell });

@@ -239,7 +239,12 @@ impl<'a> Run<'a> {
                 | EventKind::Claim { .. }
                 | EventKind::Restarted
                 | EventKind::AgentRestarted
-                | EventKind::Joined => {}
+                | EventKind::Joined
+                | EventKind::Note { .. } => {}
+                EventKind::Issue { .. }
+                | EventKind::Resolution { .. }
+                | EventKind::Say { .. }
+                | EventKind::Hear { .. } => {}
             }
         }
 

@@ -111,6 +111,12 @@ pub enum Rule {
     WhileHold,
     /// (f) The task completes and every agent learns every carried-out leaf.
     Completion,
+    /// (g) A collision (a person going for the leaf a robot works on) gets one dialogue, and a
+    /// "no" stops the robot.
+    Collision,
+    /// (g) Fault recovery: every issue gets the one resolution figure 5.3 gives, and the leaf
+    /// ends as that resolution says.
+    Recovery,
 }
 
 impl fmt::Display for Rule {
@@ -123,6 +129,8 @@ impl fmt::Display for Rule {
             Rule::OrOneBranch => "d: OR one branch",
             Rule::WhileHold => "e: WHILE hold",
             Rule::Completion => "f: completion",
+            Rule::Collision => "g: collision",
+            Rule::Recovery => "g: recovery",
         })
     }
 }
@@ -329,6 +337,29 @@ pub enum Violation {
         /// The attempt.
         attempt: Attempt,
     },
+    /// A collision line that is wrong: on no leaf the agent works on, without its one
+    /// dialogue, or answered "no" and the robot still finished the leaf.
+    Collision {
+        /// The collision event.
+        at: Moment,
+        /// The robot.
+        agent: String,
+        /// The leaf's path.
+        path: Path,
+        /// What is wrong.
+        why: String,
+    },
+    /// (g) An issue or a resolution that breaks the fault-recovery rule.
+    Recovery {
+        /// The event concerned.
+        at: Moment,
+        /// Its agent.
+        agent: String,
+        /// The leaf's path.
+        path: Path,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 impl Violation {
@@ -350,6 +381,8 @@ impl Violation {
                 Rule::WhileHold
             }
             Incomplete { .. } | NotLearned { .. } | StillWorking { .. } => Rule::Completion,
+            Collision { .. } => Rule::Collision,
+            Recovery { .. } => Rule::Recovery,
         }
     }
 
@@ -361,7 +394,8 @@ impl Violation {
             | LabelMismatch { at, .. }
             | BadTime { at, .. }
             | StrayFailure { at, .. }
-            | UnfoundedDone { at, .. } => at.index,
+            | UnfoundedDone { at, .. }
+            | Recovery { at, .. } => at.index,
             CarriedOutTwice { executions, .. } => executions.first().map_or(0, |e| e.start.index),
             SharedLeaf { second, .. } | AgentOverlap { second, .. } => second.start.index,
             ThenOrder { later, .. } => later.start.index,
@@ -371,6 +405,7 @@ impl Violation {
             HolderActs { action, .. } => action.start.index,
             HolderBusy { other, .. } => other.start.index,
             StillWorking { attempt } => attempt.start.index,
+            Collision { at, .. } => at.index,
             BadWhile { .. } | Incomplete { .. } | NotLearned { .. } => usize::MAX,
         }
     }
@@ -397,6 +432,12 @@ impl fmt::Display for Violation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use Violation::*;
         match self {
+            Recovery {
+                at,
+                agent,
+                path,
+                problem,
+            } => write!(f, "{agent} at {at}: {path}: {problem}"),
             UnknownPath {
                 at,
                 agent,
@@ -546,6 +587,12 @@ impl fmt::Display for Violation {
             StillWorking { attempt } => {
                 write!(f, "still at work when the trace ends: {attempt}")
             }
+            Collision {
+                at,
+                agent,
+                path,
+                why,
+            } => write!(f, "{agent} at {at}: collision on {path}: {why}"),
         }
     }
 }

@@ -280,10 +280,16 @@ impl ZenohTransport {
     }
 }
 
-/// Sends the frames queued by [`PeerTransport::send`], in order.
+/// Sends the frames queued by [`PeerTransport::send`], in order. A full link makes this task
+/// wait (zenoh's `Block`) rather than drop frames the gateway would only have to resend; the
+/// agent's actors never wait on it (the queue in front of it is unbounded).
 async fn put_loop(session: Session, mut rx: mpsc::UnboundedReceiver<(String, Vec<u8>)>) {
     while let Some((key, bytes)) = rx.recv().await {
-        if let Err(e) = session.put(&key, bytes).await {
+        if let Err(e) = session
+            .put(&key, bytes)
+            .congestion_control(zenoh::qos::CongestionControl::Block)
+            .await
+        {
             tracing::debug!(key, %e, "a frame could not be sent (the gateway resends it)");
         }
     }

@@ -51,6 +51,17 @@ impl Claim {
         }
     }
 
+    /// Where the claim stands, in a few words (for a stall's diagnosis).
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Claim::Free => "free",
+            Claim::Acquiring { .. } => "acquiring its OR ancestors",
+            Claim::Claiming { .. } => "awaiting its peers' answers",
+            Claim::Working { .. } => "at work",
+            Claim::Holding { .. } => "holding",
+        }
+    }
+
     /// Whether this agent is physically on it.
     pub fn at_work(&self) -> bool {
         matches!(self, Claim::Working { .. } | Claim::Holding { .. })
@@ -63,12 +74,21 @@ pub(crate) struct LeafState {
     pub done: bool,
     /// This agent's failed attempts.
     pub failures: u32,
+    /// This agent's attempts a dialogue sent back (`robot_retry`): they lower its potential
+    /// like failures, so the leaf is taken again later, but never make it give the leaf up.
+    pub retries: u32,
     /// Peers' claims this agent acknowledged (pending or being carried out).
     pub peer_claims: BTreeMap<AgentIx, Stamp>,
     /// Peers holding this leaf's object for the team.
     pub peer_holding: BTreeSet<AgentIx>,
     /// The hold may end as soon as it holds.
     pub release_requested: bool,
+    /// An observed agent's won claim whose person has not got the object in hand yet: shown
+    /// `active`, not `working`.
+    pub reaching: bool,
+    /// A peer's claim that collided with this agent's work on the leaf, awaiting the
+    /// collision's settlement (its answer is held back until then).
+    pub contest: Option<(AgentIx, Stamp)>,
 }
 
 impl LeafState {
@@ -77,9 +97,12 @@ impl LeafState {
             claim: Claim::Free,
             done: false,
             failures: 0,
+            retries: 0,
             peer_claims: BTreeMap::new(),
             peer_holding: BTreeSet::new(),
             release_requested: release_at_once,
+            reaching: false,
+            contest: None,
         }
     }
 
@@ -98,7 +121,7 @@ impl LeafState {
             holding: !self.done
                 && (matches!(self.claim, Claim::Holding { .. }) || !self.peer_holding.is_empty()),
             available: self.free(active),
-            failures: self.failures,
+            failures: self.failures + self.retries,
             claimed: !self.done
                 && (self.claim.own_stamp().is_some()
                     || !self.peer_claims.is_empty()
@@ -118,6 +141,9 @@ impl Node<'_> {
     /// Whether this agent may take this leaf now: it is free, and if it is a hold, no
     /// conflicting hold is under way.
     fn takeable(&self) -> bool {
+        if self.out.ctx.human.is_some() {
+            return self.sightable();
+        }
         match &self.core.role {
             RoleState::Leaf(l) => {
                 l.free(self.core.active) && !self.out.ctx.holds.blocked(self.out.plan.id)
@@ -137,9 +163,20 @@ impl Node<'_> {
                     }
                 }
             }
+            LeafMsg::NoAcquisition => {
+                let out = self.out;
+                if let Some(l) = self.leaf() {
+                    if matches!(l.claim, Claim::Acquiring { .. }) {
+                        l.claim = Claim::Free;
+                        self.update();
+                        out.wake();
+                    }
+                }
+            }
             LeafMsg::Settled { acq } => self.report_settled(acq),
             LeafMsg::Finished(outcome) => self.finished(outcome),
             LeafMsg::HoldStarted => self.hold_started(),
+            LeafMsg::Retry => self.retry(),
             LeafMsg::ReleaseHold => {
                 let out = self.out;
                 if let Some(l) = self.leaf() {
@@ -148,6 +185,112 @@ impl Node<'_> {
                         out.tell_agent(AgentMsg::ReleaseHold { leaf: out.plan.id });
                     }
                 }
+            }
+            LeafMsg::Handled => {
+                if let Some(l) = self.leaf() {
+                    if l.claim.at_work() && l.reaching {
+                        l.reaching = false;
+                        self.update();
+                    }
+                }
+            }
+            LeafMsg::Withdraw => self.withdraw(),
+            LeafMsg::Contest { keep } => self.settle_contest(keep),
+        }
+    }
+
+    /// For an observed agent, whether the person may be taken to go for this leaf: it is
+    /// active, not done, and this agent is not already on it. A peer's claim does not stop a
+    /// person (they do not see it): their claim then collides with it.
+    fn sightable(&self) -> bool {
+        match &self.core.role {
+            RoleState::Leaf(l) => self.core.active && !l.done && l.claim == Claim::Free,
+            RoleState::Goal(_) => false,
+        }
+    }
+
+    /// Writes what this leaf shows into an observed agent's board.
+    pub(super) fn post_view(&self) {
+        let (RoleState::Leaf(l), Some(human)) = (&self.core.role, &self.out.ctx.human) else {
+            return;
+        };
+        human.board.set(
+            self.out.plan.id,
+            crate::runtime::human::LeafView {
+                active: self.core.active,
+                done: l.done,
+                mine: l.claim != Claim::Free,
+                peer_claimed: !l.peer_claims.is_empty() || !l.peer_holding.is_empty(),
+            },
+        );
+    }
+
+    /// The agent's claim ends without the leaf done and without a failure: released to every
+    /// peer, the leaf free again (a person left it; a robot stopped after a collision).
+    fn withdraw(&mut self) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let (stamp, was_holding) = match std::mem::replace(&mut l.claim, Claim::Free) {
+            Claim::Working { stamp } => (stamp, false),
+            Claim::Holding { stamp } => (stamp, true),
+            other => {
+                l.claim = other;
+                return;
+            }
+        };
+        l.reaching = false;
+        if was_holding {
+            out.broadcast(PeerMsg::Holding(false));
+        }
+        out.broadcast(PeerMsg::Release(stamp));
+        self.update();
+        out.wake();
+    }
+
+    /// The collision on this leaf is settled: refuse the colliding claim (`keep`), or withdraw
+    /// and grant it.
+    fn settle_contest(&mut self, keep: bool) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let Some((from, stamp)) = l.contest.take() else {
+            return;
+        };
+        if keep && l.claim.at_work() {
+            out.send(
+                from,
+                PeerMsg::ClaimReply {
+                    stamp,
+                    verdict: ClaimVerdict::Busy,
+                },
+            );
+            return;
+        }
+        self.withdraw();
+        let verdict = self.judge_claim(from, stamp.clone());
+        out.send(from, PeerMsg::ClaimReply { stamp, verdict });
+    }
+
+    /// A peer's claim reached this leaf while this agent works on it: with a collision judge,
+    /// the agent settles the collision (the answer waits); true when it was taken up so.
+    fn collide(&mut self, from: AgentIx, stamp: &Stamp) -> bool {
+        let out = self.out;
+        if out.ctx.judge.is_none() {
+            return false;
+        }
+        let Some(l) = self.leaf() else { return false };
+        if l.done || !matches!(l.claim, Claim::Working { .. }) {
+            return false;
+        }
+        match &l.contest {
+            Some((f, s)) if *f == from && s == stamp => true, // asked again: still settling
+            Some(_) => false,
+            None => {
+                l.contest = Some((from, stamp.clone()));
+                out.tell_agent(AgentMsg::Collision {
+                    leaf: out.plan.id,
+                    with: stamp.agent.clone(),
+                });
+                true
             }
         }
     }
@@ -162,8 +305,8 @@ impl Node<'_> {
                     leaf, behaviour, ..
                 },
             ) if self.takeable() => {
-                let p =
-                    behaviour.potential(leaf, out.ctx.body.as_ref()) / f64::from(1 + l.failures);
+                let p = behaviour.potential(leaf, out.ctx.body.as_ref())
+                    / f64::from(1 + l.failures + l.retries);
                 (p > 0.0).then_some(Offer {
                     potential: p,
                     leaf: out.plan.id,
@@ -237,6 +380,7 @@ impl Node<'_> {
         }
         // A leaf deactivated meanwhile (its WHILE's holder died) is not started.
         let won = verdict == Verdict::Won && !l.done && active;
+        l.reaching = won && out.ctx.human.is_some();
         l.claim = if won {
             Claim::Working {
                 stamp: stamp.clone(),
@@ -285,10 +429,22 @@ impl Node<'_> {
                 return;
             }
         };
+        l.reaching = false;
+        // A collision still being settled: the work ended first, so its answer is the end's.
+        let contest = l.contest.take();
         match outcome {
             Outcome::Done => {
                 l.done = true;
                 out.broadcast(PeerMsg::Done);
+                if let Some((from, stamp)) = contest {
+                    out.send(
+                        from,
+                        PeerMsg::ClaimReply {
+                            stamp,
+                            verdict: ClaimVerdict::Done,
+                        },
+                    );
+                }
                 self.update();
             }
             Outcome::Failed(_) => {
@@ -297,6 +453,10 @@ impl Node<'_> {
                     out.broadcast(PeerMsg::Holding(false));
                 }
                 out.broadcast(PeerMsg::Release(stamp));
+                if let Some((from, stamp)) = contest {
+                    let verdict = self.judge_claim(from, stamp.clone());
+                    out.send(from, PeerMsg::ClaimReply { stamp, verdict });
+                }
                 // The leaf is free again: `update` tells the parent so, and then the agent must
                 // decide again: its own round, started as the behaviour ended, may have reached
                 // the parent before this status did and found nothing to take.
@@ -304,6 +464,26 @@ impl Node<'_> {
                 out.wake();
             }
         }
+    }
+
+    /// A dialogue settled the issue of the attempt under way with `robot_retry`: the leaf goes
+    /// back to its state before activation, on every agent: this agent's claim ends (no
+    /// failure counted) and its peers hear the claim released, so any capable agent may take
+    /// it again.
+    fn retry(&mut self) {
+        let out = self.out;
+        let Some(l) = self.leaf() else { return };
+        let stamp = match std::mem::replace(&mut l.claim, Claim::Free) {
+            Claim::Working { stamp } => stamp,
+            other => {
+                l.claim = other;
+                return;
+            }
+        };
+        l.retries += 1;
+        out.broadcast(PeerMsg::Release(stamp));
+        self.update();
+        out.wake();
     }
 
     fn hold_started(&mut self) {
@@ -327,6 +507,9 @@ impl Node<'_> {
         let out = self.out;
         match msg {
             PeerMsg::Claim(stamp) => {
+                if self.collide(from, &stamp) {
+                    return;
+                }
                 let verdict = self.judge_claim(from, stamp.clone());
                 out.send(from, PeerMsg::ClaimReply { stamp, verdict });
             }
