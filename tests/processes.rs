@@ -10,8 +10,11 @@ use std::process::{Command, Output};
 
 const TEA: &str = "(THEN (PLACE cup) (AND (PLACE sugar) (PLACE tea)))";
 
+/// Runs grove, interrupted (Ctrl-C: the launcher stops every child) if it takes over two
+/// minutes, so a team that hangs fails its test instead of holding CI up.
 fn grove(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_grove"))
+    Command::new("timeout")
+        .args(["-s", "INT", "120", env!("CARGO_BIN_EXE_grove")])
         .args(args)
         .output()
         .expect("grove runs")
@@ -320,7 +323,8 @@ fn a_team_across_two_network_namespaces() {
     let agent = |which: usize, name: &str| {
         let mut args = vec!["agent", "--name", name];
         args.extend_from_slice(&common);
-        args.extend_from_slice(&["--connect", endpoint]);
+        // A team that hangs fails the test within seconds rather than holding CI up.
+        args.extend_from_slice(&["--connect", endpoint, "--time-limit", "3000"]);
         ns.command(which, &args)
             .stdout(std::process::Stdio::piped())
             .spawn()

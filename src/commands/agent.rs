@@ -76,9 +76,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let net = ZenohTransport::open(config, roster.clone(), Some(&args.name))
             .await
             .context("joining the team's network")?;
+        tracing::debug!(agent = %args.name, "joined the team's network");
         let copy = setup.world.clone().shared();
         let link =
             WorldLink::connect(net.session().clone(), roster.keys(), copy.clone(), wait).await?;
+        tracing::debug!(agent = %args.name, "has the world's state");
         let mut team = Team::new(standard_rules(), standard_behaviours(setup.weights));
         for (i, name) in roster.names().iter().enumerate() {
             let body: Arc<dyn Body> = if i == me {
@@ -110,6 +112,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 );
             }
         }
+        tracing::debug!(agent = %args.name, "sees every agent of the team");
         // Every agent of a run starts at its epoch (the launcher sets it a moment ahead).
         if let Ok(ahead) = epoch.duration_since(std::time::SystemTime::now()) {
             tokio::time::sleep(ahead).await;
@@ -160,6 +163,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         if let Some(s) = args.time_limit {
             team = team.time_limit(Duration::from_secs_f64(s / args.team.speed));
         }
+        tracing::debug!(agent = %args.name, "starts");
         let report = team.run(&setup.tree).await;
         net.close().await;
         let report = report?;

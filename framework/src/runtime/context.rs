@@ -29,6 +29,12 @@ impl AgentSlot {
         *self.0.write().unwrap_or_else(|p| p.into_inner()) = None;
     }
 
+    /// Whether an agent's actor is there to hear messages (it is not yet while a team of
+    /// separate processes starts: peers may already be talking).
+    pub fn is_set(&self) -> bool {
+        self.0.read().unwrap_or_else(|p| p.into_inner()).is_some()
+    }
+
     /// Sends `msg` to the agent; false when it is not there to hear it.
     pub fn tell(&self, msg: AgentMsg) -> bool {
         let agent = self.0.read().unwrap_or_else(|p| p.into_inner());

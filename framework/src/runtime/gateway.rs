@@ -203,7 +203,10 @@ impl Inbox for Gateway {
             } => {
                 let (deliver, ack, duplicate) = {
                     let mut links = self.links();
-                    if links.stopped || !links.live.contains(&from) {
+                    // Not acknowledged, so resent: frames from a peer not alive, and frames
+                    // that come before this agent's actor is there to hear them (a peer in
+                    // another process may start talking a moment before this one is up).
+                    if links.stopped || !links.live.contains(&from) || !self.agent.is_set() {
                         return;
                     }
                     let link = links.inn.entry(from).or_default();
@@ -247,17 +250,20 @@ impl Inbox for Gateway {
             if peer == self.me || links.stopped {
                 return;
             }
-            // A peer that (re)joins starts its links afresh; a dead one's are dropped.
-            links.out.remove(&peer);
-            links.inn.remove(&peer);
             let changed = if alive {
                 links.live.insert(peer)
             } else {
                 links.live.remove(&peer)
             };
+            // News repeated (a network engine may tell of one peer's presence several times)
+            // changes nothing: resetting the links then would forget frames not yet
+            // acknowledged and the sequence numbers both sides are at.
             if !changed {
                 return;
             }
+            // A peer that (re)joins starts its links afresh; a dead one's are dropped.
+            links.out.remove(&peer);
+            links.inn.remove(&peer);
         }
         self.agent.tell(if alive {
             AgentMsg::PeerJoined(peer)
@@ -290,5 +296,112 @@ async fn resend_loop(gw: Weak<Gateway>) {
             }
             None => notified.await,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runtime::protocol::{PeerMsg, Stamp};
+    use crate::task::NodeId;
+
+    /// A transport that keeps what is sent on it.
+    #[derive(Default)]
+    struct Wire(Mutex<Vec<(AgentIx, Frame)>>);
+
+    impl PeerTransport for Wire {
+        fn send(&self, to: AgentIx, frame: Frame) {
+            self.0
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .push((to, frame));
+        }
+        fn attach(&self, _: AgentIx, _: Arc<dyn Inbox>) {}
+    }
+
+    /// An agent that hears everything and does nothing.
+    struct Deaf;
+
+    impl ractor::Actor for Deaf {
+        type Msg = AgentMsg;
+        type State = ();
+        type Arguments = ();
+        async fn pre_start(
+            &self,
+            _: ractor::ActorRef<AgentMsg>,
+            _: (),
+        ) -> Result<(), ractor::ActorProcessingErr> {
+            Ok(())
+        }
+    }
+
+    fn claim(from: u16, seq: u64) -> Frame {
+        Frame::Data {
+            from: AgentIx(from),
+            seq,
+            node: NodeId(3),
+            msg: PeerMsg::Claim(Stamp {
+                nanos: seq,
+                agent: format!("robot{}", from + 1),
+            }),
+        }
+    }
+
+    /// zenoh may tell of one peer's presence more than once: the news repeated must keep the
+    /// frames not yet acknowledged (they are resent) and the sequence numbers heard so far.
+    #[tokio::test(start_paused = true)]
+    async fn presence_told_twice_keeps_the_links() {
+        let wire = Arc::new(Wire::default());
+        let slot = Arc::new(AgentSlot::default());
+        let gw = Gateway::start(
+            AgentIx(0),
+            wire.clone(),
+            slot.clone(),
+            Duration::from_millis(100),
+        );
+        gw.peer(AgentIx(1), true);
+        // Before the agent is there, a frame is not acknowledged (its sender resends it).
+        gw.frame(claim(1, 0));
+        assert!(wire.0.lock().unwrap().is_empty());
+        let (agent, _) = ractor::Actor::spawn(None, Deaf, ()).await.unwrap();
+        slot.set(agent);
+        gw.send(
+            AgentIx(1),
+            PeerEnvelope {
+                from: AgentIx(0),
+                node: NodeId(3),
+                msg: PeerMsg::Done,
+            },
+        );
+        gw.frame(claim(1, 0));
+        gw.peer(AgentIx(1), true);
+        // The next frame of the peer's link is delivered in order, not kept as early.
+        gw.frame(claim(1, 1));
+        let acks: Vec<u64> = wire
+            .0
+            .lock()
+            .unwrap()
+            .iter()
+            .filter_map(|(_, f)| match f {
+                Frame::Ack { next, .. } => Some(*next),
+                Frame::Data { .. } => None,
+            })
+            .collect();
+        assert_eq!(
+            acks,
+            vec![1, 2],
+            "acknowledged cumulatively across the repeated news"
+        );
+        wire.0.lock().unwrap().clear();
+        tokio::time::sleep(Duration::from_millis(150)).await;
+        let resent = wire
+            .0
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|(to, f)| *to == AgentIx(1) && matches!(f, Frame::Data { seq: 0, .. }))
+            .count();
+        assert_eq!(resent, 1, "the unacknowledged frame is still resent");
+        gw.stop();
     }
 }
