@@ -8,7 +8,9 @@
 //!
 //! - [`similarity`]: the dissertation's SimScore / Chance / Started / Done (equation 6.1);
 //! - [`bayes`]: Bayesian goal inference over straight (minimum-jerk) reaching motions, with a
-//!   decision threshold and a minimum evidence.
+//!   decision threshold and a minimum evidence;
+//! - [`path`]: the same over the whole path of the reach, its one sideways bow integrated
+//!   out, deciding by a threshold that falls when mid-reach comes.
 //!
 //! Around them: hand [`track`]s in JSON Lines, a simulated person's minimum-jerk [`reach`]es,
 //! the [`follow`]er that turns a recorded track into per-frame decisions, and the
@@ -17,12 +19,14 @@
 pub mod bayes;
 pub mod evaluate;
 pub mod follow;
+pub mod path;
 pub mod reach;
 pub mod similarity;
 pub mod track;
 
 pub use bayes::{BayesConfig, BayesRecognizer};
 pub use follow::Follower;
+pub use path::{PathConfig, PathRecognizer};
 pub use reach::{PersonConfig, Reach, SimulatedPerson, Tracker};
 pub use similarity::{SimReading, SimilarityConfig, SimilarityRecognizer};
 pub use track::{read_track, read_track_text, HandSample, TrackError, TrackReader};
@@ -87,7 +91,8 @@ pub trait IntentRecognizer: Send {
     fn restart(&mut self);
 }
 
-/// The recognition methods, by name: `dissertation`, `dissertation-motion`, `bayes`.
+/// The recognition methods, by name: `dissertation`, `dissertation-motion`, `bayes`,
+/// `bayes-path`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Section 6.1.2 as written: the updated vector of equation 6.1 runs from the hand's
@@ -98,14 +103,18 @@ pub enum Method {
     DissertationMotion,
     /// Bayesian goal inference over straight reaching motions ([`bayes`]).
     Bayes,
+    /// Bayesian goal inference over the whole path of a minimum-jerk reach, with a decision
+    /// deadline ([`path`]).
+    BayesPath,
 }
 
 impl Method {
     /// Every method, in the order tables list them.
-    pub const ALL: [Method; 3] = [
+    pub const ALL: [Method; 4] = [
         Method::Dissertation,
         Method::DissertationMotion,
         Method::Bayes,
+        Method::BayesPath,
     ];
 
     /// The method's name on the command line.
@@ -114,6 +123,7 @@ impl Method {
             Method::Dissertation => "dissertation",
             Method::DissertationMotion => "dissertation-motion",
             Method::Bayes => "bayes",
+            Method::BayesPath => "bayes-path",
         }
     }
 
@@ -132,6 +142,7 @@ impl Method {
                 },
             )),
             Method::Bayes => Box::new(BayesRecognizer::new(targets, BayesConfig::default())),
+            Method::BayesPath => Box::new(PathRecognizer::new(targets, PathConfig::default())),
         }
     }
 }
@@ -144,7 +155,7 @@ impl fmt::Display for Method {
 
 /// A method name that is none of [`Method::ALL`].
 #[derive(Debug, thiserror::Error)]
-#[error("unknown intent method `{0}`: use dissertation, dissertation-motion or bayes")]
+#[error("unknown intent method `{0}`: use dissertation, dissertation-motion, bayes or bayes-path")]
 pub struct UnknownMethod(pub String);
 
 impl FromStr for Method {
@@ -224,7 +235,7 @@ mod tests {
         let err = "cosine".parse::<Method>().err().map(|e| e.to_string());
         assert_eq!(
             err.as_deref(),
-            Some("unknown intent method `cosine`: use dissertation, dissertation-motion or bayes")
+            Some("unknown intent method `cosine`: use dissertation, dissertation-motion, bayes or bayes-path")
         );
     }
 
