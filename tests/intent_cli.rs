@@ -97,7 +97,7 @@ fn one_json_line_per_frame_with_each_method() {
     let samples = track_to_cup();
     let track = write("cup.jsonl", &lines(&samples));
     // The default method is bayes.
-    for method in [None, Some("bayes")] {
+    for method in [None, Some("bayes"), Some("bayes-path")] {
         let mut cmd = grove();
         cmd.args(["intent", "--scenario"])
             .arg(&scenario)
@@ -205,11 +205,22 @@ fn evaluate_prints_the_table() {
     );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("10 trials per spacing, seed 3"), "{text}");
-    // 4 spacings × 3 methods, after the header.
+    // 4 spacings × 4 methods, after the header.
     assert_eq!(
         text.lines().filter(|l| l.starts_with("| ")).count(),
-        13,
+        17,
         "{text}"
     );
     assert!(text.contains("| 10 cm | bayes |"));
+    assert!(text.contains("| 10 cm | bayes-path |"));
+    // One method only.
+    let out = grove()
+        .args(["intent", "--evaluate", "--trials", "10", "--method", "bayes-path"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("| ")).collect();
+    assert_eq!(rows.len(), 5, "{text}");
+    assert!(rows[1..].iter().all(|r| r.contains("| bayes-path |")), "{text}");
 }

@@ -19,7 +19,8 @@ pub struct Args {
     /// The hand track: JSON Lines {"t": seconds, "hand": [x, y, z]}, or `-` for standard input.
     #[arg(long, required_unless_present = "evaluate")]
     pub track: Option<String>,
-    /// The method: dissertation, dissertation-motion or bayes. With --evaluate: only this one.
+    /// The method: dissertation, dissertation-motion, bayes (the default) or bayes-path. With
+    /// --evaluate: only this one.
     #[arg(long, value_name = "NAME")]
     pub method: Option<Method>,
     /// Instead of a track, measure the methods on synthetic reaches and print a table.

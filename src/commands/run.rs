@@ -97,7 +97,8 @@ pub struct Args {
     /// a map from people, `human-1`, to such lists). Without it, the nearest eligible first.
     #[arg(long, value_name = "FILE")]
     pub person: Option<PathBuf>,
-    /// The intent recogniser watching people: bayes, dissertation or dissertation-motion.
+    /// The intent recogniser watching people: bayes, bayes-path, dissertation or
+    /// dissertation-motion.
     #[arg(long, value_name = "NAME", default_value = "bayes")]
     pub method: String,
     /// Robots never move within this distance (metres) of a person's hand.
