@@ -2,8 +2,11 @@
 //! JSON lines a run prints (`intent`, `collision`, `say`/`hear`, `separation`), the checker's
 //! verdict on them, and clear one-line errors on bad input.
 
+mod monitor_support;
+
 use grove_framework::trace::Trace;
 use grove_framework::{parse, verify};
+use monitor_support::{events, get, Served};
 use serde_json::Value;
 use std::process::Command;
 
@@ -83,25 +86,78 @@ fn the_tea_scenario_prints_intents_collisions_dialogue_and_separation() {
 
 #[test]
 fn a_generated_world_with_a_person_and_a_robot_runs_to_the_end() {
-    let out = grove(&[
+    for method in ["dissertation", "bayes-path"] {
+        let out = grove(&[
+            "run",
+            "--task",
+            TEA,
+            "--robots",
+            "human,baxter",
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        let trace = Trace::from_json_lines(&text);
+        assert!(trace.agents().contains(&"human-1".to_string()));
+        let verdict = verify::check(&parse(TEA).expect("the tree"), &trace);
+        assert!(verdict.is_ok(), "{method}: {verdict}");
+    }
+}
+
+/// The live monitor serves a run with a person: `/meta` names the person among the agents,
+/// and `/events` carries exactly the lines of `--json`, intents, collisions, dialogue and the
+/// separation line included.
+#[test]
+fn the_monitor_serves_a_run_with_a_person() {
+    let served = Served::start(&[
         "run",
-        "--task",
-        TEA,
-        "--robots",
-        "human,baxter",
-        "--method",
-        "dissertation",
+        "--scenario",
+        "scenarios/tea_human.yaml",
+        "--person",
+        "scenarios/tea_human_person.yaml",
+        "--answers",
+        "scenarios/tea_human_answers.txt",
         "--json",
+        "--monitor",
+        "127.0.0.1:0",
+        "--monitor-linger",
+        "300",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let stream = events(&served.addr);
+    let (_, meta) = get(&served.addr, "/meta");
+    let meta: Value = serde_json::from_str(&meta).expect("/meta is JSON");
+    let stdout = served.stop();
+    let json: Vec<String> = stdout.lines().map(str::to_string).collect();
+    assert_eq!(
+        stream.lines, json,
+        "/events carries exactly the lines of --json"
     );
-    let text = String::from_utf8_lossy(&out.stdout);
-    let trace = Trace::from_json_lines(&text);
-    assert!(trace.agents().contains(&"human-1".to_string()));
-    let verdict = verify::check(&parse(TEA).expect("the tree"), &trace);
+    assert_eq!(
+        stream.named,
+        vec![("end".to_string(), format!("{{\"lines\":{}}}", json.len()))]
+    );
+    let agents: Vec<&str> = meta["agents"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    assert!(agents.contains(&"human-1"), "{meta}");
+    for event in ["intent", "collision", "say", "hear", "separation"] {
+        let tag = format!("\"event\":\"{event}\"");
+        assert!(
+            stream.lines.iter().any(|l| l.contains(&tag)),
+            "no {event} line"
+        );
+    }
+    let verdict = verify::check(
+        &parse(TEA).expect("the tree"),
+        &Trace::from_json_lines(&stdout),
+    );
     assert!(verdict.is_ok(), "{verdict}");
 }
 

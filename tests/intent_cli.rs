@@ -215,12 +215,22 @@ fn evaluate_prints_the_table() {
     assert!(text.contains("| 10 cm | bayes-path |"));
     // One method only.
     let out = grove()
-        .args(["intent", "--evaluate", "--trials", "10", "--method", "bayes-path"])
+        .args([
+            "intent",
+            "--evaluate",
+            "--trials",
+            "10",
+            "--method",
+            "bayes-path",
+        ])
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
     let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("| ")).collect();
     assert_eq!(rows.len(), 5, "{text}");
-    assert!(rows[1..].iter().all(|r| r.contains("| bayes-path |")), "{text}");
+    assert!(
+        rows[1..].iter().all(|r| r.contains("| bayes-path |")),
+        "{text}"
+    );
 }

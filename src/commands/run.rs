@@ -253,29 +253,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.seed,
         args.metric.into(),
     )?;
-    let server = match &args.monitor {
-        Some(addr) => {
-            let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
-            let title = format!(
-                "grove run: {} agents, seed {}{}",
-                agents.len(),
-                args.seed.unwrap_or(1),
-                if args.realtime {
-                    ", wall clock"
-                } else {
-                    ", virtual time"
-                }
-            );
-            let hub = Arc::new(Hub::new(monitor::meta(&title, Some(&setup.tree), &agents)));
-            let server = monitor::start(addr, hub.clone())?;
-            if let Some(n) = args.monitor_wait {
-                eprintln!("grove: waiting for {n} clients on /events");
-                hub.wait_for_clients(n);
-            }
-            Some((server, hub))
-        }
-        None => None,
-    };
+    let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
+    let server = serve_monitor(&args, &setup.tree, &agents)?;
     let show_progress =
         args.progress || (!args.no_progress && !args.json && std::io::stderr().is_terminal());
     let bar = show_progress.then(|| progress::LeafBar::new(&setup.tree));
@@ -287,6 +266,45 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         bar.finish();
     }
     let code = finish(&setup, &report?, &args)?;
+    end_monitor(server, wall, &args)?;
+    Ok(code)
+}
+
+/// With `--monitor`: starts serving the page of `tree` and `agents` (waiting for
+/// `--monitor-wait` clients); its hub takes the run's JSON lines. `None` without `--monitor`.
+pub(crate) fn serve_monitor(
+    args: &Args,
+    tree: &Tree,
+    agents: &[String],
+) -> anyhow::Result<Option<(monitor::Server, Arc<Hub>)>> {
+    let Some(addr) = &args.monitor else {
+        return Ok(None);
+    };
+    let title = format!(
+        "grove run: {} agents, seed {}{}",
+        agents.len(),
+        args.seed.unwrap_or(1),
+        if args.realtime {
+            ", wall clock"
+        } else {
+            ", virtual time"
+        }
+    );
+    let hub = Arc::new(Hub::new(monitor::meta(&title, Some(tree), agents)));
+    let server = monitor::start(addr, hub.clone())?;
+    if let Some(n) = args.monitor_wait {
+        eprintln!("grove: waiting for {n} clients on /events");
+        hub.wait_for_clients(n);
+    }
+    Ok(Some((server, hub)))
+}
+
+/// After the run: ends the monitor's stream and serves on as `--monitor-linger` says.
+pub(crate) fn end_monitor(
+    server: Option<(monitor::Server, Arc<Hub>)>,
+    wall: Duration,
+    args: &Args,
+) -> anyhow::Result<()> {
     if let Some((server, hub)) = server {
         hub.finish();
         eprintln!(
@@ -295,7 +313,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
         monitor::linger(server, args.monitor_linger)?;
     }
-    Ok(code)
+    Ok(())
 }
 
 fn execute(

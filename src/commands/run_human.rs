@@ -6,6 +6,7 @@
 //! smallest distance between its moving arm and a hand.
 
 use super::run::{fan_out, Args};
+use crate::monitor::Hub;
 use anyhow::Context;
 use grove_agents::human_team::{
     has_people, read_orders, scenario_has_people, team_from_arg, HumanRun, HumanSetup,
@@ -83,24 +84,32 @@ fn setup(args: &Args) -> anyhow::Result<HumanSetup> {
 
 /// Runs `grove run` with people.
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
-    if args.monitor.is_some() {
-        anyhow::bail!(
-            "--monitor does not serve runs with people yet; use --trace and grove monitor --trace"
-        );
-    }
     let setup = setup(args)?;
     let person = match &args.answers {
         Some(path) => ScriptedPerson::load(path)?,
         None => ScriptedPerson::always_yes(),
     };
-    let run = execute(&setup, args, Arc::new(person))?;
-    finish(&setup, &run, args)
+    // The monitor shows the run's JSON lines, the people's included.
+    let server = super::run::serve_monitor(args, &setup.tree, &setup.names())?;
+    let hub = server.as_ref().map(|(_, hub)| hub.clone());
+    let started = std::time::Instant::now();
+    let run = execute(&setup, args, Arc::new(person), hub.clone())?;
+    let wall = started.elapsed();
+    if let Some(hub) = &hub {
+        for e in run.separation_events() {
+            hub.push(e.to_json_line());
+        }
+    }
+    let code = finish(&setup, &run, args)?;
+    super::run::end_monitor(server, wall, args)?;
+    Ok(code)
 }
 
 fn execute(
     setup: &HumanSetup,
     args: &Args,
     person: Arc<ScriptedPerson>,
+    hub: Option<Arc<Hub>>,
 ) -> anyhow::Result<HumanRun> {
     let json = args.json;
     let seed = args.seed.unwrap_or(1);
@@ -122,6 +131,9 @@ fn execute(
                         let mut out = std::io::stdout().lock();
                         let _ = writeln!(out, "{}", e.to_json_line());
                     }));
+                }
+                if let Some(hub) = hub {
+                    sinks.push(Arc::new(move |e: &Event| hub.push(e.to_json_line())));
                 }
                 if let Some(listener) = fan_out(sinks) {
                     team = team.listener(listener);
