@@ -6,8 +6,10 @@
 //!
 //! `cargo test -p grove-agents --test intent_evaluation -- --nocapture` prints the tables.
 
-use grove_agents::intent::evaluate::{evaluate, EvalConfig, Evaluation};
-use grove_agents::intent::Method;
+use grove_agents::intent::evaluate::{evaluate, first_decision, EvalConfig, Evaluation, Trial};
+use grove_agents::intent::{Method, PersonConfig, SimulatedPerson, Target, Tracker};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
 
 fn cell(e: &Evaluation, method: Method, spacing: f64) -> &grove_agents::intent::evaluate::Cell {
     match e.cell(method, spacing) {
@@ -100,4 +102,41 @@ fn twice_the_bow_hurts_but_keeps_the_order() {
         assert!(path.accuracy() > theirs.accuracy(), "{}", e.table());
         assert!(bayes.by_half() > theirs.by_half(), "{}", e.table());
     }
+}
+
+/// Three objects one behind the other, 10 cm apart along the reach (the evaluation's row stands
+/// across it): the hand going for a near one is on the line to the far ones all the way, and
+/// only its stopping there tells them apart. Every reach gets decided, nearly always rightly.
+#[test]
+fn objects_one_behind_the_other_are_told_apart_by_where_the_hand_stops() {
+    let trials = 500;
+    let (mut right, mut undecided) = (0, 0);
+    for k in 0..trials {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(k);
+        let targets: Vec<Target> = (0..3)
+            .map(|i| {
+                let y = -0.1 + 0.1 * f64::from(i);
+                Target::new(format!("o{i}"), Vector3::new(0.0, y, 0.05))
+            })
+            .collect();
+        let goal = rng.random_range(0..3);
+        let start = Vector3::new(rng.random_range(-0.1..0.1), -0.5, 0.1);
+        let mut person = SimulatedPerson::new(start, PersonConfig::default(), rng.random());
+        let reach = person.reach(targets[goal].position, 0.0);
+        let samples = Tracker::default().sample(&reach, 0.0, reach.end() + 0.5, &mut rng);
+        let trial = Trial {
+            targets,
+            goal,
+            samples,
+            onset: reach.onset,
+            duration: reach.duration,
+        };
+        match first_decision(Method::BayesPath, &trial) {
+            Some((object, _)) if object == goal => right += 1,
+            Some(_) => {}
+            None => undecided += 1,
+        }
+    }
+    assert_eq!(undecided, 0);
+    assert!(right * 100 >= trials * 95, "{right} of {trials} right");
 }

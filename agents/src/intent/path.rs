@@ -28,6 +28,12 @@
 //! stays within [`PathConfig::rest_radius`] of that mean; the first sample beyond starts the
 //! motion, and the path counts from there.
 //!
+//! **Where a reach ends.** A minimum-jerk reach comes to rest only at its end. While the hand
+//! has stopped (its latest [`PathConfig::stop_frames`] samples within the rest radius of their
+//! mean), the objects it stopped short of (less than [`PathConfig::arrival`] of the way to
+//! them) are out — as long as one object is not: for objects one behind the other, the hand
+//! going for the near one lies on the line to the far one all the way.
+//!
 //! **When to decide** (a sequential test with a deadline, whose boundary collapses as the
 //! deadline comes: Wald 1945; Frazier and Yu 2007): for the leading object once the hand has
 //! moved [`PathConfig::min_travel`], lies within [`PathConfig::max_offset`] σ of its line
@@ -40,6 +46,7 @@
 
 use super::{HandSample, IntentRecognizer, Method, ObjectStatus, ReachState, Target};
 use nalgebra::Vector3;
+use std::collections::VecDeque;
 
 /// The settings of the whole-path method.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +69,13 @@ pub struct PathConfig {
     /// The decided object must fit: the latest sample no more than this many σ off its line
     /// (σ = σₙ + κ·L·sin(πs), the spread there).
     pub max_offset: f64,
+    /// The hand has stopped when this many of its latest moving samples all lie within
+    /// [`rest_radius`](Self::rest_radius) of their mean.
+    pub stop_frames: usize,
+    /// A minimum-jerk reach stops only at its end: while the hand has stopped, objects it
+    /// stopped short of (less than this fraction of the way to them) are out, as long as one
+    /// object is not.
+    pub arrival: f64,
 }
 
 impl Default for PathConfig {
@@ -81,6 +95,8 @@ impl Default for PathConfig {
             late_threshold: 0.9,
             deadline: 0.45,
             max_offset: 3.0,
+            stop_frames: 6,
+            arrival: 0.9,
         }
     }
 }
@@ -170,6 +186,8 @@ pub struct PathRecognizer {
     moving: bool,
     /// The previous sample of the reach.
     previous: Option<Vector3<f64>>,
+    /// The latest moving samples (up to [`PathConfig::stop_frames`]).
+    latest: VecDeque<Vector3<f64>>,
 }
 
 impl PathRecognizer {
@@ -185,6 +203,7 @@ impl PathRecognizer {
             rest: (Vector3::zeros(), 0),
             moving: false,
             previous: None,
+            latest: VecDeque::new(),
         };
         r.begin();
         r
@@ -210,6 +229,20 @@ impl PathRecognizer {
         self.rest = (Vector3::zeros(), 0);
         self.moving = false;
         self.previous = None;
+        self.latest.clear();
+    }
+
+    /// Whether the hand has stopped: its latest [`PathConfig::stop_frames`] moving samples
+    /// all within [`PathConfig::rest_radius`] of their mean.
+    fn stopped(&self) -> bool {
+        let n = self.config.stop_frames;
+        if n == 0 || self.latest.len() < n {
+            return false;
+        }
+        let mean = self.latest.iter().fold(Vector3::zeros(), |a, p| a + p) / n as f64;
+        self.latest
+            .iter()
+            .all(|p| (p - mean).norm() <= self.config.rest_radius)
     }
 
     /// The marginal `ln P(path | g)` of a path with these sums to a goal `length` away, up to
@@ -277,6 +310,28 @@ impl PathRecognizer {
         }
         if !best.is_finite() {
             return;
+        }
+        self.latest.push_back(*hand);
+        while self.latest.len() > self.config.stop_frames {
+            self.latest.pop_front();
+        }
+        if self.stopped() {
+            let short = |i: usize| {
+                Split::new(origin, &self.state.targets[i].position, hand).progress
+                    < self.config.arrival
+            };
+            let open: Vec<usize> = self.state.open().collect();
+            if open.iter().any(|&i| !short(i)) {
+                for &i in &open {
+                    if short(i) {
+                        self.log_likelihood[i] = f64::NEG_INFINITY;
+                    }
+                }
+                best = open
+                    .iter()
+                    .map(|&i| self.log_likelihood[i])
+                    .fold(f64::NEG_INFINITY, f64::max);
+            }
         }
         let mut total = 0.0;
         for (p, l) in self.posterior.iter_mut().zip(&self.log_likelihood) {
@@ -522,6 +577,46 @@ mod tests {
         });
         assert!(matches!(decided, Some((1, k)) if k < 7), "{decided:?}");
         assert!(r.posterior()[1] >= 0.99);
+    }
+
+    /// Two objects one behind the other: the hand going for the near one is on the line to
+    /// the far one too, all the way; that it stops there tells them apart.
+    #[test]
+    fn a_hand_that_stops_short_of_an_object_is_not_going_for_it() {
+        let targets = vec![
+            Target::new("near", Vector3::new(0.0, 0.3, 0.0)),
+            Target::new("far", Vector3::new(0.0, 0.5, 0.0)),
+        ];
+        let track: Vec<Vector3<f64>> =
+            (0..3)
+                .map(|_| Vector3::zeros())
+                .chain((1..=20).map(|k| {
+                    targets[0].position * super::super::reach::min_jerk(f64::from(k) / 20.0)
+                }))
+                .chain((0..10).map(|_| targets[0].position))
+                .collect();
+        let run = |config: PathConfig| {
+            let mut r = PathRecognizer::new(targets.clone(), config);
+            let first = track.iter().enumerate().find_map(|(k, h)| {
+                r.observe(&HandSample::new(k as f64 / 30.0, h.x, h.y, h.z))
+                    .map(|i| (i, k))
+            });
+            (first, r.posterior()[0])
+        };
+        // Without the rule the far object keeps some of the posterior: the near one is
+        // decided only at the late threshold, frames after the hand arrived.
+        let (without, near_without) = run(PathConfig {
+            stop_frames: 0,
+            ..PathConfig::default()
+        });
+        // With it: the near object, a few frames after the hand stopped there, and certain.
+        let (first, near) = run(PathConfig::default());
+        assert!(near_without < 0.95, "{near_without}");
+        assert!(
+            matches!((first, without), (Some((0, k)), Some((0, w))) if k < w),
+            "{first:?} {without:?}"
+        );
+        assert_eq!(near, 1.0);
     }
 
     /// The posterior is 1 for the last object left; the hand going away from it is still no
