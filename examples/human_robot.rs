@@ -11,7 +11,7 @@
 //! `cargo run --example human_robot [-- METHOD]` prints the timeline, the checker's verdict
 //! and the smallest separation of the robot's arm from the person's hand, and writes
 //! `human_robot.svg`, the timing diagram of both agents (figure 6.5). METHOD is the intent
-//! recogniser: `bayes` (default), `dissertation` or `dissertation-motion`.
+//! recogniser: `bayes-path` (default), `bayes`, `dissertation` or `dissertation-motion`.
 
 use grove_agents::human_team::HumanSetup;
 use grove_agents::intent::Method;
@@ -27,7 +27,7 @@ const SCENARIO: &str = include_str!("../scenarios/tea_human.yaml");
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let method: Method = match std::env::args().nth(1) {
         Some(m) => m.parse()?,
-        None => Method::Bayes,
+        None => Method::BayesPath,
     };
     let scenario = Scenario::from_text(SCENARIO, "scenarios/tea_human.yaml")?;
     let mut setup = HumanSetup::from_scenario(

@@ -53,7 +53,7 @@ impl Default for HumanConfig {
         HumanConfig {
             person: PersonConfig::default(),
             tracker: Tracker::default(),
-            method: Method::Bayes,
+            method: Method::BayesPath,
             max_speed: 1.5,
             grasp_seconds: 0.4,
             look_every: 0.5,

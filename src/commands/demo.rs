@@ -53,7 +53,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         no_progress: false,
         person: None,
         answers: None,
-        method: "bayes".into(),
+        method: "bayes-path".into(),
         stop_distance: None,
         slow_distance: None,
         disturb: None,

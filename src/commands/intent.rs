@@ -68,7 +68,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         anyhow::bail!("give --scenario FILE and --track FILE, or --evaluate");
     };
     let targets = targets(scenario)?;
-    let method = args.method.unwrap_or(Method::Bayes);
+    let method = args.method.unwrap_or(Method::BayesPath);
     let input: Box<dyn BufRead> = if track == "-" {
         Box::new(std::io::stdin().lock())
     } else {

@@ -99,7 +99,7 @@ pub struct Args {
     pub person: Option<PathBuf>,
     /// The intent recogniser watching people: bayes, bayes-path, dissertation or
     /// dissertation-motion.
-    #[arg(long, value_name = "NAME", default_value = "bayes")]
+    #[arg(long, value_name = "NAME", default_value = "bayes-path")]
     pub method: String,
     /// Robots never move within this distance (metres) of a person's hand.
     #[arg(long, value_name = "M", value_parser = parse_seconds)]
