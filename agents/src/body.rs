@@ -175,6 +175,18 @@ impl Body for SimBody {
         })
     }
 
+    /// The simulator's outcome model: the chance its grasp score gives
+    /// ([`grasp::success_probability`]); 0 for an object another robot or the person holds.
+    fn grasp_chance(&self, object: &str) -> Option<f64> {
+        let mut w = lock(&self.world);
+        let o = w.object(object)?;
+        if w.objects[o].held_by.is_some_and(|r| r != self.robot) || w.person_holds(o) {
+            return Some(0.0);
+        }
+        let score = w.grasp_score(self.robot, o);
+        Some(f64::from(grasp::success_probability(score)))
+    }
+
     fn locate(&self, object: &str) -> Option<Point3<f32>> {
         let w = lock(&self.world);
         let o = w.object(object)?;

@@ -93,6 +93,12 @@ pub trait Body: Send + Sync + 'static {
     fn best_capability(&self, _object: &str) -> Option<Capability> {
         None
     }
+    /// The chance, in `[0, 1]`, that a grasp of `object` by this body holds, by the body's
+    /// outcome model (the simulator's: the grasp score's success curve). `None` (the default)
+    /// when the body cannot tell; behaviours then take a grasp as sure.
+    fn grasp_chance(&self, _object: &str) -> Option<f64> {
+        None
+    }
 }
 
 /// How a behaviour ended.
@@ -201,6 +207,14 @@ pub trait Behaviour: Send + Sync + 'static {
     /// evaluating every leaf. `None` (the default): no bound, the potential is evaluated in
     /// every round.
     fn potential_bound(&self, _leaf: &Leaf, _body: &dyn Body) -> Option<f64> {
+        None
+    }
+    /// The chance, in `[0, 1]`, that this agent carries `leaf` out if it tries, whatever its
+    /// arm does meanwhile (0 when it cannot do it at all): what the agent tells its peers, so
+    /// that an agent likely to fail leaves the leaf to an able teammate (see
+    /// [`crate::runtime::ability`]). `None` (the default): the behaviour does not weigh
+    /// outcomes, nothing is told and nobody defers.
+    fn ability(&self, _leaf: &Leaf, _body: &dyn Body) -> Option<f64> {
         None
     }
     /// Whether this behaviour holds an object until its WHILE releases it (HOLD).

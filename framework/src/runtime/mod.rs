@@ -101,6 +101,7 @@
 //! # });
 //! ```
 
+pub mod ability;
 mod agent;
 mod behaviour;
 pub mod codec;

@@ -95,6 +95,14 @@ pub enum PeerMsg {
     Withdraw(Stamp),
     /// The team is committed to child `0` of this OR.
     Committed(usize),
+    /// My chance of carrying out leaf child `child` of this goal node, if I tried
+    /// ([`crate::runtime::Behaviour::ability`]); 0 when I cannot.
+    Able {
+        /// The child's index.
+        child: usize,
+        /// The chance, in `[0, 1]`.
+        chance: f64,
+    },
     /// Tell me all you know of this node (I was restarted).
     SyncRequest,
     /// All I know of this node.

@@ -6,7 +6,7 @@
 //! four put steps (to the object's destination, or back where it was). A put that fails lets
 //! go of the object first, so that another try finds it free.
 
-use super::pick_and_place::{failed, fitness, pick, put, Weights};
+use super::pick_and_place::{chance, expected_fitness, failed, pick, put, Weights};
 use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Outcome};
 use grove_framework::task::Leaf;
 
@@ -26,7 +26,11 @@ impl Hold {
 
 impl Behaviour for Hold {
     fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
-        fitness(self.weights, &leaf.object, body)
+        expected_fitness(self.weights, &leaf.object, body)
+    }
+
+    fn ability(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+        chance(self.weights, &leaf.object, body)
     }
 
     fn holds(&self) -> bool {

@@ -46,6 +46,30 @@ pub fn fitness(weights: Weights, object: &str, body: &dyn Body) -> f64 {
     weights.distance * cap.distance_score + weights.grasp * cap.grasp_score
 }
 
+/// The fitness of `body` for `object` weighed by the chance that its grasp holds (the body's
+/// outcome model; a body that cannot tell counts as sure), when grasp quality counts
+/// (`w_g > 0`); the plain [`fitness`] under distance alone.
+pub fn expected_fitness(weights: Weights, object: &str, body: &dyn Body) -> f64 {
+    let f = fitness(weights, object, body);
+    if weights.grasp > 0.0 && f > 0.0 {
+        f * body.grasp_chance(object).unwrap_or(1.0)
+    } else {
+        f
+    }
+}
+
+/// The chance that `body` carries out a leaf on `object` if it tries (0 when its fitness is 0),
+/// when grasp quality counts; `None` under distance alone, where nobody defers.
+pub fn chance(weights: Weights, object: &str, body: &dyn Body) -> Option<f64> {
+    if weights.grasp <= 0.0 {
+        return None;
+    }
+    if fitness(weights, object, body) <= 0.0 {
+        return Some(0.0);
+    }
+    Some(body.grasp_chance(object).unwrap_or(1.0))
+}
+
 /// The pick-and-place behaviour.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PickAndPlace {
@@ -107,7 +131,14 @@ impl Behaviour for PickAndPlace {
         if body.destination(leaf).is_none() {
             return 0.0;
         }
-        fitness(self.weights, &leaf.object, body)
+        expected_fitness(self.weights, &leaf.object, body)
+    }
+
+    fn ability(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+        if body.destination(leaf).is_none() {
+            return (self.weights.grasp > 0.0).then_some(0.0);
+        }
+        chance(self.weights, &leaf.object, body)
     }
 
     fn achieved(&self, leaf: &Leaf, body: &dyn Body) -> bool {

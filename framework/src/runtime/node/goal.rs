@@ -14,7 +14,8 @@
 
 use super::ballot::{accepts, Ballot, Reply, Verdict};
 use super::plan::{LeafChild, PlanKind};
-use super::{Node, RoleState};
+use super::{Node, RoleState, MAX_ATTEMPTS};
+use crate::runtime::ability::{Abilities, Defer};
 use crate::runtime::offers::Offers;
 use crate::runtime::protocol::{
     AgentIx, AgentMsg, GoalMsg, LeafMsg, NodeMsg, Offer, PeerMsg, ProposalVerdict, Stamp,
@@ -69,6 +70,9 @@ pub(crate) struct Tally {
     /// Children whose status changed since the last update, and a mark per child listed there.
     pub pending: Vec<usize>,
     pub marked: Vec<bool>,
+    /// This agent's and its peers' chances for the leaf children (allocation by expected
+    /// outcome).
+    pub abilities: Abilities,
 }
 
 /// How many children are done, holding and claimed.
@@ -113,6 +117,7 @@ impl GoalState {
                 synced: None,
                 pending: Vec::new(),
                 marked: vec![false; n],
+                abilities: Abilities::default(),
             }),
         }
     }
@@ -153,8 +158,26 @@ impl GoalState {
                     .potential_bound(&leaf.leaf, out.ctx.body.as_ref())
                     .map_or(f64::INFINITY, |b| b / f64::from(1 + s.failures));
                 self.tally.offers.list(i, leaf.id, bound);
+                if let Some(chance) = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref()) {
+                    self.tally
+                        .abilities
+                        .offerable(i, out.ctx.recorder.now_nanos());
+                    self.tell_ability(i, chance, out);
+                }
+            }
+            // Out of attempts: peers must not wait for this agent.
+            Some(_) if !s.done && s.failures >= MAX_ATTEMPTS && self.tally.abilities.told(i) => {
+                self.tally.offers.unlist(i);
+                self.tell_ability(i, 0.0, out);
             }
             _ => self.tally.offers.unlist(i),
+        }
+    }
+
+    /// Tells the peers this agent's chance for leaf child `i`, if it changed.
+    fn tell_ability(&mut self, i: usize, chance: f64, out: super::Out<'_>) {
+        if self.tally.abilities.tell(i, chance) {
+            out.broadcast(PeerMsg::Able { child: i, chance });
         }
     }
 }
@@ -350,6 +373,7 @@ impl Node<'_> {
             // here on the leaf's behalf (no message), from the highest bound down until no
             // bound left could beat the best offer.
             let mut best: Option<Offer> = None;
+            let mut live = None;
             for (bound, leaf_id, i) in g.tally.offers.best_first() {
                 let could = Offer {
                     potential: bound,
@@ -369,7 +393,26 @@ impl Node<'_> {
                     potential,
                     leaf: leaf.id,
                 };
-                if potential > 0.0 && best.is_none_or(|b| offer.beats(&b)) {
+                if potential <= 0.0 || best.is_some_and(|b| !offer.beats(&b)) {
+                    continue;
+                }
+                // Allocation by expected outcome: an agent likely to fail leaves the leaf to
+                // an able peer.
+                if let Some(mine) = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref()) {
+                    let now = out.ctx.recorder.now_nanos();
+                    let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
+                    match g.tally.abilities.defer(i, mine, live, now) {
+                        Defer::No => {}
+                        Defer::ToAbler => continue,
+                        Defer::Untold(until) => {
+                            if g.tally.abilities.wake_needed(i) {
+                                wake_at(out, until.saturating_sub(now));
+                            }
+                            continue;
+                        }
+                    }
+                }
+                if best.is_none_or(|b| offer.beats(&b)) {
                     best = Some(offer);
                 }
             }
@@ -550,6 +593,18 @@ impl Node<'_> {
                 }
             }
             PeerMsg::Committed(child) => self.commit(from, child),
+            PeerMsg::Able { child, chance } => {
+                let Some(g) = self.goal() else { return };
+                g.tally.abilities.hear(child, from, chance);
+                // News that may end this agent's deferring: decide again.
+                if g.tally
+                    .abilities
+                    .mine(child)
+                    .is_some_and(|c| c < crate::runtime::ability::CONFIDENT)
+                {
+                    out.wake();
+                }
+            }
             PeerMsg::SyncRequest => {
                 let snapshot = self.snapshot();
                 out.send(from, PeerMsg::SyncReply(snapshot));
@@ -601,4 +656,14 @@ impl Node<'_> {
             }
         }
     }
+}
+
+/// Wakes the agent of `out` after `nanos` virtual nanoseconds (the end of a wait for peers'
+/// chances).
+fn wake_at(out: super::Out<'_>, nanos: u64) {
+    let slot = out.ctx.agent.clone();
+    tokio::spawn(async move {
+        tokio::time::sleep(std::time::Duration::from_nanos(nanos)).await;
+        slot.tell(AgentMsg::Wake);
+    });
 }

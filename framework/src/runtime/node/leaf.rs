@@ -554,7 +554,8 @@ impl Node<'_> {
             PeerMsg::Propose { .. }
             | PeerMsg::ProposalReply { .. }
             | PeerMsg::Withdraw(_)
-            | PeerMsg::Committed(_) => {}
+            | PeerMsg::Committed(_)
+            | PeerMsg::Able { .. } => {}
         }
     }
 
