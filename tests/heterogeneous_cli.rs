@@ -41,12 +41,10 @@ fn compare_metrics_prints_the_table_and_writes_both_diagrams() {
     assert_eq!(grasp[3], "yes", "{stdout}");
     let distance = row("distance-only ");
     assert_ne!(distance[1], "0", "{stdout}");
-    // The scores table: the teapot is too wide for the Baxter's gripper.
-    assert_eq!(
-        row("teapot").last().map(String::as_str),
-        Some("0"),
-        "{stdout}"
-    );
+    // The scores table (tables 7.1/7.2): the PR2 cannot grasp the apple, the Baxter can.
+    let apple = row("apple");
+    assert_eq!(apple.get(1).map(String::as_str), Some("0"), "{stdout}");
+    assert_ne!(apple.last().map(String::as_str), Some("0"), "{stdout}");
     for suffix in ["distance", "grasp"] {
         let svg = std::fs::read_to_string(dir.join(format!("food_serving_2-{suffix}.svg")))
             .expect("diagram written");

@@ -81,8 +81,9 @@ fn three_and_four_robots_in_generated_worlds() {
 
 #[test]
 fn the_allocation_check_flags_distance_only_with_three_robots() {
-    // The check can fail: with distance alone, a Baxter goes for the wide cup it cannot grasp.
-    let file = "scenarios/food_serving_1.yaml";
+    // The check can fail: in the reversed variant's placement, with distance alone, a Baxter
+    // goes for the wide cup it cannot grasp while a PR2 that can is free.
+    let file = "scenarios/food_serving_reversed.yaml";
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
     let scenario = Scenario::load(&path).expect("scenario");
     let robots = robots_from_arg("pr2,baxter,pr2").expect("team");

@@ -15,7 +15,7 @@
 //! gripper:
 //!   max_opening: 0.09
 //!   finger_depth: 0.05
-//!   finger_width: 0.02
+//!   finger_width: 0.10
 //!   approaches: [sideways]
 //! ```
 //!
@@ -169,7 +169,11 @@ impl CapabilityProfile {
     /// sideways, as in section 7.1.1.
     ///
     /// Numbers: the PR2 gripper opens to about 90 mm (its gripper joint limit is 0.088 m);
-    /// fingers about 5 cm from palm to tip and 2 cm wide. Shoulder: the right shoulder pan joint
+    /// fingers about 5 cm from palm to tip. `finger_width` is 10 cm: turned sideways, the
+    /// gripper's palm and wrist (not only the fingers) must clear the table, so the fingers
+    /// close at least 5 cm above it; that is what makes the low, round apple and orange and the
+    /// flat sandwich ungraspable for it, as in table 7.1 (the dissertation: too wide for the
+    /// gripper constrained this way). Shoulder: the right shoulder pan joint
     /// is 0.188 m to the right of the base axis and, with the torso half raised, about 0.25 m
     /// above a 0.75 m table. Reach: upper arm 0.400 m + forearm 0.321 m + wrist to palm about
     /// 0.1 m gives about 0.82 m from shoulder to palm. Arm speed 0.3 m/s is a typical planned
@@ -186,7 +190,7 @@ impl CapabilityProfile {
             gripper: GripperProfile {
                 max_opening: 0.09,
                 finger_depth: 0.05,
-                finger_width: 0.02,
+                finger_width: 0.10,
                 approaches: vec![Approach::Sideways],
             },
         }
@@ -302,7 +306,7 @@ mod tests {
         let yaml = "name: pr2\n\
             reach: { shoulder: [0.0, -0.19, 0.25], min_distance: 0.15, max_distance: 0.82 }\n\
             arm_speed: 0.3\n\
-            gripper:\n  max_opening: 0.09\n  finger_depth: 0.05\n  finger_width: 0.02\n  approaches: [sideways]\n";
+            gripper:\n  max_opening: 0.09\n  finger_depth: 0.05\n  finger_width: 0.10\n  approaches: [sideways]\n";
         let profile: CapabilityProfile = serde_saphyr::from_str(yaml).expect("valid YAML");
         assert_eq!(profile, CapabilityProfile::pr2());
         let top: Vec<Approach> = serde_saphyr::from_str("[top_down]").expect("valid YAML");

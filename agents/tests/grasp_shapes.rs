@@ -17,6 +17,15 @@ fn pr2() -> CapabilityProfile {
     CapabilityProfile::pr2()
 }
 
+/// The PR2 with slim fingers that may close low over the table (the built-in PR2's wrist must
+/// clear it, which keeps it from low, round objects, as in table 7.1): for the geometry of
+/// sideways grasps of small objects.
+fn slim_pr2() -> CapabilityProfile {
+    let mut p = pr2();
+    p.gripper.finger_width = 0.02;
+    p
+}
+
 fn baxter() -> CapabilityProfile {
     CapabilityProfile::baxter()
 }
@@ -47,7 +56,9 @@ fn a_ball_wider_than_both_openings_scores_zero() {
 #[test]
 fn a_ball_that_fits_is_graspable_and_a_wider_gripper_takes_the_big_one() {
     let small = ObjectShape::Ball { radius: 0.025 };
-    assert!(score_at(small, 0.0, &pr2()).score > 80.0);
+    assert!(score_at(small, 0.0, &slim_pr2()).score > 80.0);
+    // The built-in PR2 cannot close its fingers that low sideways (table 7.1's orange).
+    assert_eq!(score_at(small, 0.0, &pr2()).score, 0.0);
     assert!(score_at(small, 0.0, &baxter()).score > 60.0);
     let mut wide = pr2();
     wide.gripper.max_opening = 0.16;
@@ -186,7 +197,7 @@ fn the_best_grasp_is_geometrically_consistent() {
         ObjectShape::Ball { radius: 0.03 },
     ];
     for shape in shapes {
-        for profile in [pr2(), baxter()] {
+        for profile in [slim_pr2(), baxter()] {
             let pose = standing_pose(&shape, AHEAD.0, AHEAD.1, 0.7);
             let report = grasp::score(&shape, &pose, &Isometry3::identity(), &profile);
             let best = report.best.expect("graspable");
