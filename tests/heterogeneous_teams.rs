@@ -6,12 +6,13 @@
 //! The mixed-team property test: random pr2/baxter teams of 2–4 robots in generated worlds,
 //! with message delays and seeded grasp outcomes. Every run completes, passes the checker, and
 //! no grasp fails by a robot that was not able for its object (chance below
-//! [`CONFIDENT`]) while an able one was in the team (allocation by expected outcome).
+//! [`CONFIDENT`]) while a much abler one (able, by [`MUCH_ABLER`] or more) was in the team
+//! (allocation by expected outcome).
 
 use grove_agents::compare::{attempts, misallocations, trial, GraspTable, TRIAL_TIME_LIMIT};
 use grove_agents::grasp::success_probability;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
-use grove_framework::runtime::ability::CONFIDENT;
+use grove_framework::runtime::ability::{CONFIDENT, MUCH_ABLER};
 use grove_framework::runtime::{block_on_virtual, Delays};
 use grove_framework::{parse, verify};
 use proptest::prelude::*;
@@ -136,7 +137,7 @@ fn mixed_team_run(team: &[bool], seed: u64, delay_ms: u64) -> Result<(), TestCas
             .fold(0.0, f64::max);
         let mine = chance(scores.score(&a.object, &a.agent).unwrap_or(0.0));
         prop_assert!(
-            mine >= CONFIDENT || ablest < CONFIDENT,
+            mine >= CONFIDENT || ablest < CONFIDENT || ablest < mine + MUCH_ABLER,
             "{what}: {} failed {} at chance {mine:.2} while an able robot ({ablest:.2}) was in the team",
             a.agent,
             a.object

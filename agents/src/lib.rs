@@ -29,6 +29,7 @@ pub mod runner;
 pub mod safety;
 pub mod scenario;
 pub mod shape;
+pub mod sim_optimal;
 pub mod trials;
 pub mod world;
 

@@ -80,6 +80,8 @@ pub struct World {
     /// Objects the person is helping to align as they are placed: arms carrying them move
     /// slower.
     aligning: std::collections::BTreeSet<usize>,
+    /// Every grasp of a positive score holds (for comparisons with an optimal schedule).
+    sure: bool,
 }
 
 /// The world, shared between the robots' bodies. Locked only for instants, never across a
@@ -102,7 +104,15 @@ impl World {
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0f3a),
             person: Default::default(),
             aligning: Default::default(),
+            sure: false,
         }
+    }
+
+    /// This world with sure grasps: every grasp of a positive score holds (the seeded draws
+    /// are still taken). For measuring schedules against an optimum that assumes no failure.
+    pub fn with_sure_grasps(mut self) -> World {
+        self.sure = true;
+        self
     }
 
     /// Shares the world between bodies.
@@ -166,7 +176,7 @@ impl World {
         }
         let score = self.grasp_score(robot, object);
         let draw: f32 = self.rng.random();
-        if grasp::succeeds(score, draw) {
+        if grasp::succeeds(score, draw) || (self.sure && score > 0.0) {
             self.objects[object].held_by = Some(robot);
             self.robots[robot].holding = Some(object);
             Ok(())

@@ -29,6 +29,32 @@ pub struct Args {
     /// Run one configuration in this process (`flat:10`, `nested:4`) and print its line.
     #[arg(long, hide = true)]
     only: Option<String>,
+    /// Instead: team efficiency. Grove's makespan against the optimal makespan (exhaustive
+    /// search over allocations and orders) of this many random small instances (≤ 8 leaves,
+    /// ≤ 3 robots, the simulator's durations), with the median and worst ratio.
+    #[arg(long, num_args = 0..=1, default_missing_value = "200",
+          value_parser = clap::builder::RangedU64ValueParser::<u64>::new().range(1..=10_000))]
+    optimal: Option<u64>,
+}
+
+/// `grove bench --optimal N`: grove's makespan ratios to the optimum, printed.
+fn optimal(count: u64) -> anyhow::Result<ExitCode> {
+    let started = Instant::now();
+    let r = grove_agents::sim_optimal::ratios(count).map_err(anyhow::Error::msg)?;
+    let at = |q: f64| r[((r.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "team efficiency over {} random instances (<= {} leaves, <= {} robots): makespan / optimal \
+         median {:.3}, p90 {:.3}, worst {:.3}, best {:.3} ({} ms)",
+        r.len(),
+        grove_agents::sim_optimal::MAX_LEAVES,
+        grove_agents::sim_optimal::MAX_AGENTS,
+        at(0.5),
+        at(0.9),
+        at(1.0),
+        at(0.0),
+        started.elapsed().as_millis()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 /// A pseudo-random fitness per agent and object (FNV-1a: cheap, deterministic).
@@ -148,6 +174,9 @@ fn one(config: &str, leaves: usize) -> anyhow::Result<()> {
 
 /// Runs `grove bench`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if let Some(count) = args.optimal {
+        return optimal(count);
+    }
     let first = args.leaves.first().copied().unwrap_or(1000);
     if let Some(config) = &args.only {
         one(config, first)?;

@@ -6,7 +6,7 @@
 //! child ([`PeerMsg::Able`](crate::runtime::PeerMsg), sent only when the chance changed), and
 //! keeps what its peers told it. In a decision round an agent whose own chance is below
 //! [`CONFIDENT`] leaves the leaf alone while a living peer told a chance of at least
-//! [`CONFIDENT`] and above its own: that peer will take it once it is free, instead of this
+//! [`CONFIDENT`] and at least [`MUCH_ABLER`] above its own: that peer will take it once it is free, instead of this
 //! agent trying a grasp it is likely to fail. For the first [`GRACE`] after the leaf became
 //! offerable it also waits for living peers that have not told their chance yet (the news of an
 //! able peer may still be on its way).
@@ -23,6 +23,10 @@ use std::time::Duration;
 /// the leaf to a living peer at least this able (a grasp score of about 40 in the simulator's
 /// outcome model).
 pub const CONFIDENT: f64 = 0.95;
+
+/// How much abler than this agent a peer must be for this agent to wait for it: a chance
+/// within this of the peer's fails rarely enough that waiting for a busy peer costs more.
+pub const MUCH_ABLER: f64 = 0.1;
 
 /// How long after a leaf became offerable a less-than-able agent waits for the peers that have
 /// not told their chance for it yet.
@@ -99,7 +103,7 @@ impl Abilities {
         let abler = live.iter().any(|p| {
             heard
                 .and_then(|h| h.get(p))
-                .is_some_and(|&c| c >= CONFIDENT && c > mine)
+                .is_some_and(|&c| c >= CONFIDENT && c >= mine + MUCH_ABLER)
         });
         if abler {
             return Defer::ToAbler;
@@ -152,6 +156,10 @@ mod tests {
         a.hear(0, A, 0.5);
         a.hear(0, B, 0.2);
         assert_eq!(a.defer(0, 0.3, &[A, B], 0), Defer::No);
+        // A peer only a little abler is not waited for.
+        a.hear(0, A, 0.97);
+        assert_eq!(a.defer(0, 0.9, &[A, B], 0), Defer::No);
+        assert_eq!(a.defer(0, 0.8, &[A, B], 0), Defer::ToAbler);
         // The ablest never defers, even below CONFIDENT.
         a.hear(1, A, 0.97);
         a.offerable(1, 0);

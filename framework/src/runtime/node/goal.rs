@@ -73,6 +73,11 @@ pub(crate) struct Tally {
     /// This agent's and its peers' chances for the leaf children (allocation by expected
     /// outcome).
     pub abilities: Abilities,
+    /// Children activated that have not reported a status since (a leaf just activated is
+    /// free: it is offered at once, so that the first decision rounds see the whole tree).
+    pub fresh: Vec<bool>,
+    /// For an OR: how many leaves each branch has (found at the first offer).
+    pub branch_leaves: Option<Vec<u32>>,
 }
 
 /// How many children are done, holding and claimed.
@@ -118,6 +123,8 @@ impl GoalState {
                 pending: Vec::new(),
                 marked: vec![false; n],
                 abilities: Abilities::default(),
+                fresh: vec![false; n],
+                branch_leaves: None,
             }),
         }
     }
@@ -140,6 +147,7 @@ impl GoalState {
             return false;
         }
         self.sent[i] = on;
+        self.tally.fresh[i] = on && self.status[i] == ChildStatus::default();
         if let Some(c) = &self.children[i] {
             let _ = c.cast(NodeMsg::Activation(on));
         }
@@ -152,13 +160,21 @@ impl GoalState {
     fn relist(&mut self, i: usize, leaf: &Option<LeafChild>, hold: bool, out: super::Out<'_>) {
         let s = self.status[i];
         match leaf {
-            Some(leaf) if self.sent[i] && !s.done && !(hold && s.holding) && s.available => {
+            Some(leaf)
+                if self.sent[i]
+                    && !s.done
+                    && !(hold && s.holding)
+                    && (s.available || self.tally.fresh[i]) =>
+            {
+                let ability = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref());
                 let bound = leaf
                     .behaviour
                     .potential_bound(&leaf.leaf, out.ctx.body.as_ref())
-                    .map_or(f64::INFINITY, |b| b / f64::from(1 + s.failures));
+                    .map_or(f64::INFINITY, |b| {
+                        b * priority(leaf.tail, ability) / f64::from(1 + s.failures)
+                    });
                 self.tally.offers.list(i, leaf.id, bound);
-                if let Some(chance) = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref()) {
+                if let Some(chance) = ability {
                     self.tally
                         .abilities
                         .offerable(i, out.ctx.recorder.now_nanos());
@@ -225,6 +241,17 @@ impl Node<'_> {
         let Some(s) = g.status.get_mut(child) else {
             return;
         };
+        if let Some(f) = g.tally.fresh.get_mut(child) {
+            if *f {
+                *f = false;
+                if let Some(m) = g.tally.marked.get_mut(child) {
+                    if !*m {
+                        *m = true;
+                        g.tally.pending.push(child);
+                    }
+                }
+            }
+        }
         if *s == status {
             return;
         }
@@ -387,7 +414,9 @@ impl Node<'_> {
                     continue;
                 }
                 out.ctx.recorder.count_evaluation();
+                let ability = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref());
                 let potential = leaf.behaviour.potential(&leaf.leaf, out.ctx.body.as_ref())
+                    * priority(leaf.tail, ability)
                     / f64::from(1 + g.status[i].failures);
                 let offer = Offer {
                     potential,
@@ -398,7 +427,7 @@ impl Node<'_> {
                 }
                 // Allocation by expected outcome: an agent likely to fail leaves the leaf to
                 // an able peer.
-                if let Some(mine) = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref()) {
+                if let Some(mine) = ability {
                     let now = out.ctx.recorder.now_nanos();
                     let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
                     match g.tally.abilities.defer(i, mine, live, now) {
@@ -437,6 +466,7 @@ impl Node<'_> {
 
     fn offer(&mut self, round: u64, offer: Option<Offer>) {
         let out = self.out;
+        let exclusive = self.exclusive();
         let RoleState::Goal(g) = &mut self.core.role else {
             return;
         };
@@ -444,6 +474,21 @@ impl Node<'_> {
             return;
         }
         g.waiting -= 1;
+        // An uncommitted OR weighs each branch's offer by the work the branch takes: a branch
+        // of k leaves offers 1/k of its first leaf's potential, so the team goes the short way.
+        let offer = match offer {
+            Some(mut o) if exclusive && g.committed.is_none() => {
+                let sizes = g
+                    .tally
+                    .branch_leaves
+                    .get_or_insert_with(|| branch_leaves(out));
+                if let Some(k) = branch_of(out, o.leaf).and_then(|c| sizes.get(c)) {
+                    o.potential /= f64::from((*k).max(1));
+                }
+                Some(o)
+            }
+            other => other,
+        };
         if let Some(o) = offer {
             if g.best.is_none_or(|b| o.beats(&b)) {
                 g.best = Some(o);
@@ -666,4 +711,49 @@ fn wake_at(out: super::Out<'_>, nanos: u64) {
         tokio::time::sleep(std::time::Duration::from_nanos(nanos)).await;
         slot.tell(AgentMsg::Wake);
     });
+}
+
+/// How much more a leaf counts for each leaf a THEN orders after it.
+const TAIL_WEIGHT: f64 = 1.0;
+
+/// The critical-path factor of a leaf's potential: `1 + TAIL_WEIGHT · tail`, `tail` the leaves
+/// that wait on it, so that an agent starts a long chain before work nothing waits for (the
+/// team finishes sooner; each agent reads it from its own tree). Only for behaviours that
+/// weigh outcomes (an `ability`); others (the distance-only baseline of chapter 7, custom
+/// behaviours) keep their potential as it is.
+fn priority(tail: u32, ability: Option<f64>) -> f64 {
+    if ability.is_some() {
+        1.0 + TAIL_WEIGHT * f64::from(tail)
+    } else {
+        1.0
+    }
+}
+
+/// How many leaves each child of the node of `out` has under it.
+fn branch_leaves(out: super::Out<'_>) -> Vec<u32> {
+    fn count(plan: &super::plan::TreePlan, id: crate::task::NodeId) -> u32 {
+        let node = plan.node(id);
+        if node.children.is_empty() {
+            1
+        } else {
+            node.children.iter().map(|&c| count(plan, c)).sum()
+        }
+    }
+    out.plan
+        .children
+        .iter()
+        .map(|&c| count(&out.ctx.plan, c))
+        .collect()
+}
+
+/// Which child of the node of `out` leaf `leaf` is under, if it is.
+fn branch_of(out: super::Out<'_>, leaf: crate::task::NodeId) -> Option<usize> {
+    let mut id = leaf;
+    loop {
+        let (parent, i) = out.ctx.plan.node(id).parent?;
+        if parent == out.plan.id {
+            return Some(i);
+        }
+        id = parent;
+    }
 }

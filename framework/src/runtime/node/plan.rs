@@ -54,6 +54,9 @@ pub(crate) enum PlanKind {
 
 /// What a goal node keeps of a leaf child, to evaluate its potential on the leaf's behalf.
 pub(crate) struct LeafChild {
+    /// How many leaves a THEN above this leaf orders after it: the work waiting on it (the
+    /// critical-path term of the decision, see `goal.rs`).
+    pub tail: u32,
     pub id: NodeId,
     pub leaf: Leaf,
     pub behaviour: Arc<dyn Behaviour>,
@@ -80,6 +83,7 @@ impl TreePlan {
             .collect();
         let id_of = |p: &Path| index.get(p).copied().unwrap_or(NodeId(0));
         let kept = kept_holds(tree, rules, behaviours);
+        let tails = tails(&flat);
         let mut nodes: Vec<NodePlan> = Vec::with_capacity(flat.len());
         for (i, (path, node)) in flat.iter().enumerate() {
             let kind = match node {
@@ -95,6 +99,7 @@ impl TreePlan {
                         .enumerate()
                         .map(|(c, child)| {
                             child.as_leaf().map(|leaf| LeafChild {
+                                tail: tails.get(i).and_then(|t| t.get(c)).copied().unwrap_or(0),
                                 id: id_of(&path.child(c)),
                                 leaf: leaf.clone(),
                                 behaviour: behaviours.for_leaf(leaf).clone(),
@@ -144,4 +149,50 @@ impl TreePlan {
     pub fn node(&self, id: NodeId) -> &NodePlan {
         &self.nodes[id.0 as usize]
     }
+}
+
+/// Per node of `flat` (pre-order), per child: how many leaves the THENs above that child order
+/// after it (THENs inside an OR branch not counted).
+fn tails(flat: &[(Path, &Node)]) -> Vec<Vec<u32>> {
+    // Leaves under each node, children after parents in pre-order, so from the end.
+    let index: HashMap<&Path, usize> = flat.iter().enumerate().map(|(i, (p, _))| (p, i)).collect();
+    let mut leaves = vec![0u32; flat.len()];
+    for i in (0..flat.len()).rev() {
+        let (path, node) = &flat[i];
+        leaves[i] = match node {
+            Node::Leaf(_) => 1,
+            Node::Goal(g) => (0..g.children.len())
+                .filter_map(|c| index.get(&path.child(c)).map(|&j| leaves[j]))
+                .sum(),
+        };
+    }
+    let mut own = vec![0u32; flat.len()];
+    let mut under_or = vec![false; flat.len()];
+    let mut out = vec![Vec::new(); flat.len()];
+    for i in 0..flat.len() {
+        let (path, node) = &flat[i];
+        let Node::Goal(g) = node else { continue };
+        let kids: Vec<usize> = (0..g.children.len())
+            .filter_map(|c| index.get(&path.child(c)).copied())
+            .collect();
+        // Inside an OR branch a chain's length must not draw agents to that branch.
+        let then = g.kind == crate::task::GoalKind::Then && !under_or[i];
+        let or = g.kind == crate::task::GoalKind::Or;
+        let mut after: u32 = if then {
+            kids.iter().map(|&j| leaves[j]).sum()
+        } else {
+            0
+        };
+        let mut row = Vec::with_capacity(kids.len());
+        for &j in &kids {
+            if then {
+                after -= leaves[j];
+            }
+            own[j] = own[i] + after;
+            under_or[j] = under_or[i] || or;
+            row.push(own[j]);
+        }
+        out[i] = row;
+    }
+    out
 }
