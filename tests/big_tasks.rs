@@ -214,3 +214,74 @@ mod bounded_rounds {
         }
     }
 }
+
+mod simulated_bounds {
+    //! The simulator's pick-and-place bounds its potential by the body's best capability (the
+    //! gripper at the object): on 120 leaves × 4 robots the choices are those of evaluating
+    //! every leaf, with fewer evaluations.
+
+    use grove_agents::{robots_from_arg, Metric, Setup, SimBody};
+    use grove_framework::runtime::{
+        block_on_virtual, Act, Behaviour, BehaviourBook, Body, BoxFuture, Outcome, Team,
+    };
+    use grove_framework::task::{Leaf, Node, Tree};
+    use grove_nodes::behaviours::PickAndPlace;
+    use std::sync::Arc;
+
+    /// Pick-and-place without its bound.
+    struct Unbounded(PickAndPlace);
+
+    impl Behaviour for Unbounded {
+        fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
+            self.0.potential(leaf, body)
+        }
+        fn ability(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+            self.0.ability(leaf, body)
+        }
+        fn perform(&self, act: Act) -> BoxFuture<'static, Outcome> {
+            self.0.perform(act)
+        }
+    }
+
+    fn run(bounded: bool) -> (Vec<(String, String, String)>, u64) {
+        let tree = Tree::new(Node::and(
+            (1..=120)
+                .map(|i| Node::leaf("PLACE", &format!("p{i}")))
+                .collect(),
+        ));
+        let setup = Setup::generated(tree, &robots_from_arg("4").expect("team"), 7, Metric::Grasp)
+            .expect("setup");
+        let p = PickAndPlace::new(grove_nodes::Weights::default());
+        let book = if bounded {
+            BehaviourBook::new(Arc::new(p))
+        } else {
+            BehaviourBook::new(Arc::new(Unbounded(p)))
+        };
+        let shared = setup.world.clone().shared();
+        let mut team = Team::new(grove_nodes::standard_rules(), book);
+        for (i, r) in setup.world.robots.iter().enumerate() {
+            team = team.member(r.name.clone(), Arc::new(SimBody::new(shared.clone(), i)));
+        }
+        let report = block_on_virtual(team.run(&setup.tree))
+            .expect("runtime")
+            .expect("run");
+        assert!(report.completed);
+        let order = grove_agents::compare::attempts(&setup.tree, &report.trace)
+            .into_iter()
+            .map(|a| (a.agent, a.object, format!("{:.3}", a.start)))
+            .collect();
+        (order, report.evaluations)
+    }
+
+    #[test]
+    fn the_simulators_bound_changes_no_choice_and_spares_evaluations() {
+        let (every, all_evals) = run(false);
+        let (bounded, few_evals) = run(true);
+        assert_eq!(every, bounded);
+        println!("evaluations: {all_evals} without bounds, {few_evals} with");
+        assert!(
+            few_evals < all_evals,
+            "{few_evals} evaluations with bounds, {all_evals} without"
+        );
+    }
+}

@@ -175,6 +175,17 @@ impl Body for SimBody {
         })
     }
 
+    /// As [`Body::capability`] with the gripper at the object: the distance score is 1, the
+    /// grasp score and reach are those of the object where it lies (they do not depend on the
+    /// arm), so potentials built from it bound every potential the arm's motion can give.
+    fn best_capability(&self, object: &str) -> Option<Capability> {
+        let mut cap = self.capability(object)?;
+        if cap.reachable || cap.grasp_score > 0.0 {
+            cap.distance_score = 1.0;
+        }
+        Some(cap)
+    }
+
     /// The simulator's outcome model: the chance its grasp score gives
     /// ([`grasp::success_probability`]); 0 for an object another robot or the person holds.
     fn grasp_chance(&self, object: &str) -> Option<f64> {

@@ -6,7 +6,7 @@
 //! four put steps (to the object's destination, or back where it was). A put that fails lets
 //! go of the object first, so that another try finds it free.
 
-use super::pick_and_place::{chance, expected_fitness, failed, pick, put, Weights};
+use super::pick_and_place::{chance, expected_fitness, failed, fitness_bound, pick, put, Weights};
 use grove_framework::runtime::{Act, Behaviour, Body, BodyError, BoxFuture, Outcome};
 use grove_framework::task::Leaf;
 
@@ -27,6 +27,10 @@ impl Hold {
 impl Behaviour for Hold {
     fn potential(&self, leaf: &Leaf, body: &dyn Body) -> f64 {
         expected_fitness(self.weights, &leaf.object, body)
+    }
+
+    fn potential_bound(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+        fitness_bound(self.weights, &leaf.object, body)
     }
 
     fn ability(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {

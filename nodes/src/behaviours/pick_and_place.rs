@@ -70,6 +70,21 @@ pub fn chance(weights: Weights, object: &str, body: &dyn Body) -> Option<f64> {
     Some(body.grasp_chance(object).unwrap_or(1.0))
 }
 
+/// An upper bound on [`expected_fitness`] wherever the arm is: the same with the body's
+/// [`Body::best_capability`]; `None` when the body cannot tell.
+pub fn fitness_bound(weights: Weights, object: &str, body: &dyn Body) -> Option<f64> {
+    let cap = body.best_capability(object)?;
+    if !cap.reachable || (weights.grasp > 0.0 && cap.grasp_score <= 0.0) {
+        return Some(0.0);
+    }
+    let f = weights.distance * cap.distance_score + weights.grasp * cap.grasp_score;
+    Some(if weights.grasp > 0.0 {
+        f * body.grasp_chance(object).unwrap_or(1.0)
+    } else {
+        f
+    })
+}
+
 /// The pick-and-place behaviour.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PickAndPlace {
@@ -132,6 +147,14 @@ impl Behaviour for PickAndPlace {
             return 0.0;
         }
         expected_fitness(self.weights, &leaf.object, body)
+    }
+
+    fn potential_bound(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
+        let bound = fitness_bound(self.weights, &leaf.object, body)?;
+        if body.destination(leaf).is_none() {
+            return Some(0.0);
+        }
+        Some(bound)
     }
 
     fn ability(&self, leaf: &Leaf, body: &dyn Body) -> Option<f64> {
