@@ -14,7 +14,8 @@
 
 use super::ballot::{accepts, Ballot, Reply, Verdict};
 use super::plan::{LeafChild, PlanKind};
-use super::{Node, RoleState};
+use super::{Node, RoleState, MAX_ATTEMPTS};
+use crate::runtime::ability::{Abilities, Defer};
 use crate::runtime::offers::Offers;
 use crate::runtime::protocol::{
     AgentIx, AgentMsg, GoalMsg, LeafMsg, NodeMsg, Offer, PeerMsg, ProposalVerdict, Stamp,
@@ -69,6 +70,14 @@ pub(crate) struct Tally {
     /// Children whose status changed since the last update, and a mark per child listed there.
     pub pending: Vec<usize>,
     pub marked: Vec<bool>,
+    /// This agent's and its peers' chances for the leaf children (allocation by expected
+    /// outcome).
+    pub abilities: Abilities,
+    /// Children activated that have not reported a status since (a leaf just activated is
+    /// free: it is offered at once, so that the first decision rounds see the whole tree).
+    pub fresh: Vec<bool>,
+    /// For an OR: how many leaves each branch has (found at the first offer).
+    pub branch_leaves: Option<Vec<u32>>,
 }
 
 /// How many children are done, holding and claimed.
@@ -113,6 +122,9 @@ impl GoalState {
                 synced: None,
                 pending: Vec::new(),
                 marked: vec![false; n],
+                abilities: Abilities::default(),
+                fresh: vec![false; n],
+                branch_leaves: None,
             }),
         }
     }
@@ -135,6 +147,7 @@ impl GoalState {
             return false;
         }
         self.sent[i] = on;
+        self.tally.fresh[i] = on && self.status[i] == ChildStatus::default();
         if let Some(c) = &self.children[i] {
             let _ = c.cast(NodeMsg::Activation(on));
         }
@@ -147,14 +160,40 @@ impl GoalState {
     fn relist(&mut self, i: usize, leaf: &Option<LeafChild>, hold: bool, out: super::Out<'_>) {
         let s = self.status[i];
         match leaf {
-            Some(leaf) if self.sent[i] && !s.done && !(hold && s.holding) && s.available => {
+            Some(leaf)
+                if self.sent[i]
+                    && !s.done
+                    && !(hold && s.holding)
+                    && (s.available || self.tally.fresh[i]) =>
+            {
+                let ability = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref());
                 let bound = leaf
                     .behaviour
                     .potential_bound(&leaf.leaf, out.ctx.body.as_ref())
-                    .map_or(f64::INFINITY, |b| b / f64::from(1 + s.failures));
+                    .map_or(f64::INFINITY, |b| {
+                        b * priority(leaf.tail, ability) / f64::from(1 + s.failures)
+                    });
                 self.tally.offers.list(i, leaf.id, bound);
+                if let Some(chance) = ability {
+                    self.tally
+                        .abilities
+                        .offerable(i, out.ctx.recorder.now_nanos());
+                    self.tell_ability(i, chance, out);
+                }
+            }
+            // Out of attempts: peers must not wait for this agent.
+            Some(_) if !s.done && s.failures >= MAX_ATTEMPTS && self.tally.abilities.told(i) => {
+                self.tally.offers.unlist(i);
+                self.tell_ability(i, 0.0, out);
             }
             _ => self.tally.offers.unlist(i),
+        }
+    }
+
+    /// Tells the peers this agent's chance for leaf child `i`, if it changed.
+    fn tell_ability(&mut self, i: usize, chance: f64, out: super::Out<'_>) {
+        if self.tally.abilities.tell(i, chance) {
+            out.broadcast(PeerMsg::Able { child: i, chance });
         }
     }
 }
@@ -202,6 +241,17 @@ impl Node<'_> {
         let Some(s) = g.status.get_mut(child) else {
             return;
         };
+        if let Some(f) = g.tally.fresh.get_mut(child) {
+            if *f {
+                *f = false;
+                if let Some(m) = g.tally.marked.get_mut(child) {
+                    if !*m {
+                        *m = true;
+                        g.tally.pending.push(child);
+                    }
+                }
+            }
+        }
         if *s == status {
             return;
         }
@@ -350,6 +400,7 @@ impl Node<'_> {
             // here on the leaf's behalf (no message), from the highest bound down until no
             // bound left could beat the best offer.
             let mut best: Option<Offer> = None;
+            let mut live = None;
             for (bound, leaf_id, i) in g.tally.offers.best_first() {
                 let could = Offer {
                     potential: bound,
@@ -363,13 +414,34 @@ impl Node<'_> {
                     continue;
                 }
                 out.ctx.recorder.count_evaluation();
+                let ability = leaf.behaviour.ability(&leaf.leaf, out.ctx.body.as_ref());
                 let potential = leaf.behaviour.potential(&leaf.leaf, out.ctx.body.as_ref())
+                    * priority(leaf.tail, ability)
                     / f64::from(1 + g.status[i].failures);
                 let offer = Offer {
                     potential,
                     leaf: leaf.id,
                 };
-                if potential > 0.0 && best.is_none_or(|b| offer.beats(&b)) {
+                if potential <= 0.0 || best.is_some_and(|b| !offer.beats(&b)) {
+                    continue;
+                }
+                // Allocation by expected outcome: an agent likely to fail leaves the leaf to
+                // an able peer.
+                if let Some(mine) = ability {
+                    let now = out.ctx.recorder.now_nanos();
+                    let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
+                    match g.tally.abilities.defer(i, mine, live, now) {
+                        Defer::No => {}
+                        Defer::ToAbler => continue,
+                        Defer::Untold(until) => {
+                            if g.tally.abilities.wake_needed(i) {
+                                wake_at(out, until.saturating_sub(now));
+                            }
+                            continue;
+                        }
+                    }
+                }
+                if best.is_none_or(|b| offer.beats(&b)) {
                     best = Some(offer);
                 }
             }
@@ -394,6 +466,7 @@ impl Node<'_> {
 
     fn offer(&mut self, round: u64, offer: Option<Offer>) {
         let out = self.out;
+        let exclusive = self.exclusive();
         let RoleState::Goal(g) = &mut self.core.role else {
             return;
         };
@@ -401,6 +474,21 @@ impl Node<'_> {
             return;
         }
         g.waiting -= 1;
+        // An uncommitted OR weighs each branch's offer by the work the branch takes: a branch
+        // of k leaves offers 1/k of its first leaf's potential, so the team goes the short way.
+        let offer = match offer {
+            Some(mut o) if exclusive && g.committed.is_none() => {
+                let sizes = g
+                    .tally
+                    .branch_leaves
+                    .get_or_insert_with(|| branch_leaves(out));
+                if let Some(k) = branch_of(out, o.leaf).and_then(|c| sizes.get(c)) {
+                    o.potential /= f64::from((*k).max(1));
+                }
+                Some(o)
+            }
+            other => other,
+        };
         if let Some(o) = offer {
             if g.best.is_none_or(|b| o.beats(&b)) {
                 g.best = Some(o);
@@ -550,6 +638,18 @@ impl Node<'_> {
                 }
             }
             PeerMsg::Committed(child) => self.commit(from, child),
+            PeerMsg::Able { child, chance } => {
+                let Some(g) = self.goal() else { return };
+                g.tally.abilities.hear(child, from, chance);
+                // News that may end this agent's deferring: decide again.
+                if g.tally
+                    .abilities
+                    .mine(child)
+                    .is_some_and(|c| c < crate::runtime::ability::CONFIDENT)
+                {
+                    out.wake();
+                }
+            }
             PeerMsg::SyncRequest => {
                 let snapshot = self.snapshot();
                 out.send(from, PeerMsg::SyncReply(snapshot));
@@ -600,5 +700,60 @@ impl Node<'_> {
                 out.wake();
             }
         }
+    }
+}
+
+/// Wakes the agent of `out` after `nanos` virtual nanoseconds (the end of a wait for peers'
+/// chances).
+fn wake_at(out: super::Out<'_>, nanos: u64) {
+    let slot = out.ctx.agent.clone();
+    tokio::spawn(async move {
+        tokio::time::sleep(std::time::Duration::from_nanos(nanos)).await;
+        slot.tell(AgentMsg::Wake);
+    });
+}
+
+/// How much more a leaf counts for each leaf a THEN orders after it.
+const TAIL_WEIGHT: f64 = 1.0;
+
+/// The critical-path factor of a leaf's potential: `1 + TAIL_WEIGHT · tail`, `tail` the leaves
+/// that wait on it, so that an agent starts a long chain before work nothing waits for (the
+/// team finishes sooner; each agent reads it from its own tree). Only for behaviours that
+/// weigh outcomes (an `ability`); others (the distance-only baseline of chapter 7, custom
+/// behaviours) keep their potential as it is.
+fn priority(tail: u32, ability: Option<f64>) -> f64 {
+    if ability.is_some() {
+        1.0 + TAIL_WEIGHT * f64::from(tail)
+    } else {
+        1.0
+    }
+}
+
+/// How many leaves each child of the node of `out` has under it.
+fn branch_leaves(out: super::Out<'_>) -> Vec<u32> {
+    fn count(plan: &super::plan::TreePlan, id: crate::task::NodeId) -> u32 {
+        let node = plan.node(id);
+        if node.children.is_empty() {
+            1
+        } else {
+            node.children.iter().map(|&c| count(plan, c)).sum()
+        }
+    }
+    out.plan
+        .children
+        .iter()
+        .map(|&c| count(&out.ctx.plan, c))
+        .collect()
+}
+
+/// Which child of the node of `out` leaf `leaf` is under, if it is.
+fn branch_of(out: super::Out<'_>, leaf: crate::task::NodeId) -> Option<usize> {
+    let mut id = leaf;
+    loop {
+        let (parent, i) = out.ctx.plan.node(id).parent?;
+        if parent == out.plan.id {
+            return Some(i);
+        }
+        id = parent;
     }
 }
