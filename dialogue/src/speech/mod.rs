@@ -15,6 +15,7 @@
 mod audio;
 mod grammar;
 mod heard;
+mod pronounce;
 mod vocabulary;
 
 #[cfg(feature = "speech")]
@@ -23,6 +24,8 @@ mod listen;
 mod person;
 #[cfg(feature = "speech")]
 mod recognizer;
+#[cfg(feature = "speech")]
+mod sphinx;
 #[cfg(feature = "speech")]
 mod voice;
 
@@ -35,8 +38,11 @@ pub use vocabulary::{spoken_name, Vocabulary};
 pub use listen::{Ears, EarsError, Listener};
 #[cfg(feature = "speech")]
 pub use person::SpeechPerson;
+pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
 #[cfg(feature = "speech")]
-pub use recognizer::{Hypothesis, Model, Recognizer, RecognizerError, DEBIAN_MODEL_DIR};
+pub use recognizer::{
+    Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,
+};
 #[cfg(feature = "speech")]
 pub use voice::{
     installed_voices, render, Mouth, Speaker, VoiceError, Voices, DEFAULT_PITCH, DEFAULT_SPEED,

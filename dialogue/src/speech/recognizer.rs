@@ -5,6 +5,7 @@
 //! thread that made it (it is not `Send`): callers make one on a blocking thread and decode
 //! there.
 
+use super::sphinx::Decoder;
 use super::{Audio, SpokenGrammar, MODEL_RATE};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -46,6 +47,8 @@ pub struct Model {
     pub hmm: PathBuf,
     /// The pronouncing dictionary (`…/cmudict-en-us.dict`).
     pub dict: PathBuf,
+    /// The phone language model (`…/en-us-phone.lm.bin`), for the phone loop.
+    pub phones: PathBuf,
 }
 
 impl Model {
@@ -54,8 +57,13 @@ impl Model {
         let model = Model {
             hmm: dir.join("en-us"),
             dict: dir.join("cmudict-en-us.dict"),
+            phones: dir.join("en-us-phone.lm.bin"),
         };
-        for needed in [model.hmm.join("mdef"), model.dict.clone()] {
+        for needed in [
+            model.hmm.join("mdef"),
+            model.dict.clone(),
+            model.phones.clone(),
+        ] {
             if !needed.is_file() {
                 return Err(RecognizerError::NoModel {
                     path: needed.display().to_string(),
@@ -73,6 +81,13 @@ impl Model {
         Model::in_dir(&dir)
     }
 
+    /// The pronouncing dictionary's text.
+    pub fn dictionary_text(&self) -> Result<String, RecognizerError> {
+        std::fs::read_to_string(&self.dict).map_err(|_| RecognizerError::NoModel {
+            path: self.dict.display().to_string(),
+        })
+    }
+
     /// The words of the pronouncing dictionary (alternative pronunciations `word(2)` folded
     /// into `word`).
     pub fn words(&self) -> Result<HashSet<String>, RecognizerError> {
@@ -87,6 +102,15 @@ impl Model {
     }
 }
 
+/// Which pronunciations a recognizer knows for the grammar's words.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pronunciations {
+    /// The model's dictionary (CMUdict) alone.
+    Cmudict,
+    /// CMUdict's and, added, espeak-ng's British and American ones.
+    WithAccents,
+}
+
 /// What the recognizer heard in one utterance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hypothesis {
@@ -98,11 +122,29 @@ pub struct Hypothesis {
     pub score: i32,
     /// How many 10 ms frames were decoded.
     pub frames: i32,
+    /// The words of the best path with their frames and scores, silences and fillers
+    /// included (`<s>`, `<sil>`, `</s>`, `(NULL)`).
+    pub segments: Vec<Segment>,
+}
+
+/// One word (or phone, for a phone loop) of a hypothesis, where it lies and how well it fits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// The word, lower case, as the dictionary spells it (`cup`, `<sil>`).
+    pub word: String,
+    /// Its first frame (10 ms each, from the start of the padded utterance).
+    pub start: i32,
+    /// Its last frame.
+    pub end: i32,
+    /// Its acoustic score (log, base 1.0001; higher is better).
+    pub ascr: i32,
+    /// Its posterior probability (log, base 1.0001), from the lattice.
+    pub posterior: i32,
 }
 
 /// PocketSphinx with one grammar.
 pub struct Recognizer {
-    decoder: pocketsphinx::PsDecoder,
+    decoder: Decoder,
     rate: u32,
     primed: std::cell::Cell<bool>,
 }
@@ -115,40 +157,80 @@ impl Recognizer {
     }
 
     /// A recognizer that takes audio at `rate` Hz as it is (22050 Hz is espeak-ng's rate),
-    /// its analysis window widened to match (`-nfft 1024` above 16 kHz).
+    /// its analysis window widened to match (`-nfft 1024` above 16 kHz), with the British and
+    /// American pronunciations added to the dictionary's.
     pub fn at_rate(
         model: &Model,
         grammar: &SpokenGrammar,
         rate: u32,
     ) -> Result<Recognizer, RecognizerError> {
-        let words = model.words()?;
-        if let Some(missing) = grammar.words().into_iter().find(|w| !words.contains(w)) {
+        Recognizer::configured(model, grammar, rate, Pronunciations::WithAccents)
+    }
+
+    /// A recognizer for `grammar` at `rate` Hz with the chosen `pronunciations`.
+    pub fn configured(
+        model: &Model,
+        grammar: &SpokenGrammar,
+        rate: u32,
+        pronunciations: Pronunciations,
+    ) -> Result<Recognizer, RecognizerError> {
+        let cmudict = model.dictionary_text()?;
+        let words: std::collections::BTreeSet<String> = grammar.words().into_iter().collect();
+        let entries = super::pronounce::dictionary_entries(&cmudict, &words);
+        if let Some(missing) = words.iter().find(|w| !entries.contains_key(*w)) {
             return Err(RecognizerError::Decoder(format!(
                 "the grammar's word `{missing}` is not in the dictionary {}",
                 model.dict.display()
             )));
         }
-        let file = grammar_file();
-        std::fs::write(&file, grammar.to_jsgf()).map_err(|source| RecognizerError::Grammar {
-            path: file.display().to_string(),
-            source,
-        })?;
-        let jsgf = file.display().to_string();
-        let result = Recognizer::with_search(model, &["-jsgf", &jsgf], rate);
+        let dictionary = match pronunciations {
+            Pronunciations::Cmudict => super::pronounce::dictionary_text(&entries),
+            Pronunciations::WithAccents => super::pronounce::grammar_dictionary(&cmudict, &words),
+        };
+        let file = temp_file("gram");
+        let dict_file = temp_file("dict");
+        let written = std::fs::write(&file, grammar.to_jsgf())
+            .map_err(|source| (file.clone(), source))
+            .and_then(|()| {
+                std::fs::write(&dict_file, dictionary).map_err(|source| (dict_file.clone(), source))
+            });
+        let result = match written {
+            Ok(()) => {
+                let jsgf = file.display().to_string();
+                let dict = dict_file.display().to_string();
+                Recognizer::with_search(model, &dict, &["-jsgf", &jsgf], rate)
+            }
+            Err((path, source)) => Err(RecognizerError::Grammar {
+                path: path.display().to_string(),
+                source,
+            }),
+        };
         let _ = std::fs::remove_file(&file);
+        let _ = std::fs::remove_file(&dict_file);
         result
+    }
+
+    /// A phone loop: any sequence of the model's phones (its phone language model), the
+    /// best acoustic fit any words could have, to measure a grammar's words against.
+    pub fn phone_loop(model: &Model, rate: u32) -> Result<Recognizer, RecognizerError> {
+        let phones = model.phones.display().to_string();
+        let dict = model.dict.display().to_string();
+        Recognizer::with_search(
+            model,
+            &dict,
+            &["-allphone", &phones, "-allphone_ci", "yes"],
+            rate,
+        )
     }
 
     fn with_search(
         model: &Model,
+        dict: &str,
         search: &[&str],
         rate: u32,
     ) -> Result<Recognizer, RecognizerError> {
-        let (hmm, dict) = (
-            model.hmm.display().to_string(),
-            model.dict.display().to_string(),
-        );
-        for arg in [hmm.as_str(), dict.as_str()].iter().chain(search) {
+        let hmm = model.hmm.display().to_string();
+        for arg in [hmm.as_str(), dict].iter().chain(search) {
             if arg.contains('\0') {
                 return Err(RecognizerError::Decoder(format!(
                     "the path {arg:?} holds a NUL byte"
@@ -161,7 +243,7 @@ impl Recognizer {
             "-hmm",
             &hmm,
             "-dict",
-            &dict,
+            dict,
             "-samprate",
             &samprate,
             "-nfft",
@@ -172,18 +254,8 @@ impl Recognizer {
             "yes",
         ];
         args.extend_from_slice(search);
-        let config = pocketsphinx::CmdLn::init(true, &args)
-            .map_err(|_| RecognizerError::Decoder("it refused its configuration".into()))?;
-        // `PsDecoder::init` asserts on a null decoder (a model or grammar it could not load):
-        // caught here, so it is an error and not a crash.
-        let decoder = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            pocketsphinx::PsDecoder::init(config)
-        }))
-        .map_err(|_| {
-            RecognizerError::Decoder(format!(
-                "it could not load the model {} with the grammar",
-                model.hmm.display()
-            ))
+        let decoder = Decoder::new(&args).map_err(|why| {
+            RecognizerError::Decoder(format!("{why} (model {})", model.hmm.display()))
         })?;
         Ok(Recognizer {
             decoder,
@@ -223,20 +295,13 @@ impl Recognizer {
 
     /// Decodes one utterance of 16-bit samples at the recognizer's rate.
     pub fn decode_samples(&self, samples: &[i16]) -> Result<Hypothesis, RecognizerError> {
-        let failed = |what: &str| RecognizerError::Decoder(format!("it could not {what}"));
         self.decoder
-            .start_utt(None)
-            .map_err(|_| failed("start an utterance"))?;
-        self.decoder
-            .process_raw(samples, false, true)
-            .map_err(|_| failed("process the audio"))?;
-        self.decoder
-            .end_utt()
-            .map_err(|_| failed("end the utterance"))?;
+            .decode(samples)
+            .map_err(|what| RecognizerError::Decoder(format!("it could not {what}")))?;
         let (text, score) = self
             .decoder
-            .get_hyp()
-            .map(|(hyp, _, score)| {
+            .hyp()
+            .map(|(hyp, score)| {
                 let words: Vec<String> = hyp
                     .split_whitespace()
                     .map(str::to_ascii_lowercase)
@@ -245,27 +310,65 @@ impl Recognizer {
             })
             .unwrap_or_default();
         // The posterior is a log in base 1.0001 (PocketSphinx's default log base).
-        let log = f64::from(self.decoder.get_prob());
+        let log = f64::from(self.decoder.prob());
         let confidence = if text.is_empty() {
             0.0
         } else {
             (log * 1.0001f64.ln()).exp().clamp(0.0, 1.0)
         };
+        let segments = if text.is_empty() {
+            Vec::new()
+        } else {
+            self.decoder
+                .segments()
+                .into_iter()
+                .map(|seg| Segment {
+                    word: seg.word.to_ascii_lowercase(),
+                    start: seg.start,
+                    end: seg.end,
+                    ascr: seg.ascr,
+                    posterior: seg.posterior,
+                })
+                .collect()
+        };
         Ok(Hypothesis {
             text,
             confidence,
             score,
-            frames: self.decoder.get_n_frames(),
+            frames: self.decoder.n_frames(),
+            segments,
         })
     }
 }
 
-/// A fresh file name for a grammar in the temporary folder.
-fn grammar_file() -> PathBuf {
+impl Recognizer {
+    /// The `n` best different word sequences of the last utterance decoded, with their path
+    /// scores (best first; the lattice of `-bestpath yes`).
+    pub fn alternatives(&self, n: usize) -> Vec<(String, i32)> {
+        let mut out: Vec<(String, i32)> = Vec::new();
+        for (hyp, score) in self.decoder.nbest(n * 20) {
+            let words: Vec<String> = hyp
+                .split_whitespace()
+                .map(str::to_ascii_lowercase)
+                .collect();
+            let text = words.join(" ");
+            if !out.iter().any(|(t, _)| *t == text) {
+                out.push((text, score));
+            }
+            if out.len() >= n {
+                break;
+            }
+        }
+        out
+    }
+}
+
+/// A fresh file name in the temporary folder, ending in `.ext`.
+fn temp_file(ext: &str) -> PathBuf {
     use std::sync::atomic::{AtomicU64, Ordering};
     static N: AtomicU64 = AtomicU64::new(0);
     std::env::temp_dir().join(format!(
-        "grove-speech-{}-{}.gram",
+        "grove-speech-{}-{}.{ext}",
         std::process::id(),
         N.fetch_add(1, Ordering::Relaxed)
     ))
