@@ -32,10 +32,15 @@ fn text(bytes: &[u8]) -> String {
 #[test]
 fn without_the_feature_the_flags_say_how_to_build_with_speech() {
     let dir = scratch("no-feature");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/tea_human.yaml")
+        .display()
+        .to_string();
     for args in [
         &["parse", "--audio", "a.wav"][..],
         &["answer", "--audio", "a.wav"],
         &["teach", "--speech"],
+        &["run", "--scenario", &scenario, "--human", "speech"],
     ] {
         let out = grove(args, &dir);
         assert!(!out.status.success(), "{args:?}");
@@ -217,5 +222,87 @@ mod with_speech {
         let spoken = std::fs::read_dir(dir.join("spoken")).unwrap().count();
         let said = transcript.lines().filter(|l| l.starts_with("R: ")).count();
         assert_eq!(spoken, said, "{transcript}");
+    }
+
+    /// `grove run --human speech`: the robot's collision questions are spoken (written as WAV
+    /// files with `--speak-to`) and answered from WAV files espeak-ng rendered for `yes` and
+    /// `no`; the run goes as with `--answers yes,no` and passes the checker.
+    #[test]
+    fn a_collision_is_answered_by_voice() {
+        use grove_framework::trace::Trace;
+        use grove_framework::{parse, verify};
+        let dir = scratch("run-human");
+        let yes = say(&dir, "yes", "yes", "en-gb");
+        let no = say(&dir, "no", "no", "en-us");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let spoken = dir.join("spoken");
+        let out = grove(
+            &[
+                "run",
+                "--scenario",
+                root.join("scenarios/tea_human.yaml").to_str().unwrap(),
+                "--person",
+                root.join("scenarios/tea_human_person.yaml")
+                    .to_str()
+                    .unwrap(),
+                "--human",
+                "speech",
+                "--audio",
+                yes.to_str().unwrap(),
+                "--audio",
+                no.to_str().unwrap(),
+                "--speak-to",
+                spoken.to_str().unwrap(),
+                "--json",
+            ],
+            &dir,
+        );
+        let lines = text(&out.stdout);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let events: Vec<serde_json::Value> = lines
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("every line is JSON"))
+            .collect();
+        let of = |name: &str| -> Vec<String> {
+            events
+                .iter()
+                .filter(|e| e["event"] == name)
+                .filter_map(|e| e["text"].as_str().map(str::to_string))
+                .collect()
+        };
+        assert_eq!(of("hear"), ["yes", "no"], "{lines}");
+        let said = of("say");
+        assert_eq!(
+            said[0],
+            "It appears that you are going to grab the cup. Should I grab the cup?"
+        );
+        // Every question was spoken, into a numbered WAV file.
+        let files = std::fs::read_dir(&spoken).map(|d| d.count()).unwrap_or(0);
+        assert!(files >= 2, "{files} spoken lines for {said:?}");
+        let tree =
+            parse("(THEN (AND (PLACE cup) (PLACE teapot)) (AND (PLACE apple) (PLACE burger)))")
+                .unwrap();
+        let verdict = verify::check(&tree, &Trace::from_json_lines(&lines));
+        assert!(verdict.is_ok(), "{verdict}");
+
+        // --answers belongs to the scripted person.
+        let both = grove(
+            &[
+                "run",
+                "--scenario",
+                root.join("scenarios/tea_human.yaml").to_str().unwrap(),
+                "--human",
+                "speech",
+                "--answers",
+                yes.to_str().unwrap(),
+            ],
+            &dir,
+        );
+        assert!(!both.status.success());
+        assert!(
+            text(&both.stderr).contains("--answers"),
+            "{}",
+            text(&both.stderr)
+        );
     }
 }

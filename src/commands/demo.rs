@@ -58,5 +58,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         slow_distance: None,
         disturb: None,
         human: None,
+        speech: Default::default(),
     })
 }

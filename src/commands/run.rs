@@ -6,7 +6,7 @@ use anyhow::Context;
 use grove_agents::disturb::Disturbances;
 use grove_agents::recovery::run_disturbed;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
-use grove_dialogue::person::{Face, Person, TerminalPerson};
+use grove_dialogue::person::Person;
 use grove_framework::picture;
 use grove_framework::runtime::{
     block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener, RunReport,
@@ -114,15 +114,14 @@ pub struct Args {
     /// one `yes` or `no` a line, used in order (then `yes` to everything).
     #[arg(long, value_name = "FILE")]
     pub answers: Option<PathBuf>,
-    /// Who answers the robots: `scripted` (the answers file, the default) or `terminal` (the
-    /// robot's lines printed, yes/no read from the keyboard).
-    #[arg(long, value_name = "FACE", value_parser = face)]
-    pub human: Option<Face>,
-}
-
-/// Reads `--human`: `scripted` or `terminal`.
-pub fn face(s: &str) -> Result<Face, String> {
-    s.parse()
+    /// Who answers the robots: `scripted` (the answers file, the default), `terminal` (the
+    /// robot's lines printed, yes/no read from the keyboard) or `speech` (spoken by espeak-ng,
+    /// heard by PocketSphinx; feature `speech`).
+    #[arg(long, value_name = "FACE", value_parser = super::speech::human)]
+    pub human: Option<super::speech::Human>,
+    /// The speaking person's flags (`--audio FILE`, `--voice`, `--speak-to DIR`).
+    #[command(flatten)]
+    pub speech: super::speech::SpeechArgs,
 }
 
 /// The person and the disturbances of a run with fault recovery (`--disturb`, `--answers`,
@@ -141,16 +140,9 @@ fn recovery(args: &Args, setup: &Setup) -> anyhow::Result<Option<(Disturbances, 
         }
         None => Disturbances::none(),
     };
-    let face = args.human.unwrap_or_default();
-    let person: Arc<dyn Person> = match (face, args.json, &args.answers) {
-        // With --json standard output is JSON lines alone: the robot speaks on standard error.
-        (Face::Terminal, true, None) => Arc::new(TerminalPerson::new(
-            std::io::BufReader::new(std::io::stdin()),
-            std::io::stderr(),
-            "the terminal",
-        )),
-        (face, _, answers) => face.person(answers.as_deref())?,
-    };
+    // With --json standard output is JSON lines alone: the robot speaks on standard error.
+    let person =
+        super::speech::run_person(args.human, args.answers.as_deref(), args.json, &args.speech)?;
     Ok(Some((disturbances, person)))
 }
 

@@ -12,7 +12,7 @@ use grove_agents::human_team::{
 };
 use grove_agents::intent::Method;
 use grove_agents::Scenario;
-use grove_dialogue::ScriptedPerson;
+use grove_dialogue::Person;
 use grove_framework::picture;
 use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener};
 use grove_framework::task::write_atomically;
@@ -89,19 +89,13 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         );
     }
     let setup = setup(args)?;
-    let person = match &args.answers {
-        Some(path) => ScriptedPerson::load(path)?,
-        None => ScriptedPerson::always_yes(),
-    };
-    let run = execute(&setup, args, Arc::new(person))?;
+    let person =
+        super::speech::run_person(args.human, args.answers.as_deref(), args.json, &args.speech)?;
+    let run = execute(&setup, args, person)?;
     finish(&setup, &run, args)
 }
 
-fn execute(
-    setup: &HumanSetup,
-    args: &Args,
-    person: Arc<ScriptedPerson>,
-) -> anyhow::Result<HumanRun> {
+fn execute(setup: &HumanSetup, args: &Args, person: Arc<dyn Person>) -> anyhow::Result<HumanRun> {
     let json = args.json;
     let seed = args.seed.unwrap_or(1);
     let faults = LinkFaults {

@@ -134,13 +134,76 @@ pub fn ears(args: &SpeechArgs) -> grove_dialogue::speech::Ears {
     }
 }
 
-/// The person of `--human speech`: the robots' lines spoken (and printed), yes/no heard.
-/// (For `grove run --human speech`, wired once the `--human` flag of the fault-recovery issue
-/// lands.)
+/// Who answers the robots in a run (`--human`): a face of the person, or `speech`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Human {
+    /// `scripted` (the answers file) or `terminal`.
+    Face(grove_dialogue::person::Face),
+    /// `speech`: espeak-ng says the robots' lines, PocketSphinx hears yes or no (from the
+    /// default input or `--audio` files in turn).
+    Speech,
+}
+
+impl Human {
+    /// The face, when it is not speech.
+    pub fn face(self) -> Option<grove_dialogue::person::Face> {
+        match self {
+            Human::Face(f) => Some(f),
+            Human::Speech => None,
+        }
+    }
+}
+
+/// Reads `--human`: `scripted`, `terminal` or `speech`.
+pub fn human(s: &str) -> Result<Human, String> {
+    if s == "speech" {
+        return Ok(Human::Speech);
+    }
+    s.parse()
+        .map(Human::Face)
+        .map_err(|_| format!("`{s}` is not a person's face; expected scripted, terminal or speech"))
+}
+
+/// The person of a run's `--human` (`None`: scripted) with its `--answers` file and speech
+/// flags; with `json`, the terminal and speech faces print the robots' lines on standard
+/// error (standard output is JSON lines alone).
+pub fn run_person(
+    human: Option<Human>,
+    answers: Option<&Path>,
+    json: bool,
+    speech: &SpeechArgs,
+) -> anyhow::Result<std::sync::Arc<dyn grove_dialogue::Person>> {
+    use grove_dialogue::person::{Face, TerminalPerson};
+    if speech.any() && human != Some(Human::Speech) {
+        anyhow::bail!(
+            "--audio, --voice and --speak-to are for the speaking person: add --human speech"
+        );
+    }
+    Ok(match (human, json, answers) {
+        (Some(Human::Speech), _, Some(_)) => {
+            anyhow::bail!("--answers is for the scripted person, not --human speech")
+        }
+        (Some(Human::Speech), _, None) => speech_person(speech, !json)?,
+        (Some(Human::Face(Face::Terminal)), true, None) => {
+            std::sync::Arc::new(TerminalPerson::new(
+                std::io::BufReader::new(std::io::stdin()),
+                std::io::stderr(),
+                "the terminal",
+            ))
+        }
+        (human, _, answers) => human
+            .and_then(Human::face)
+            .unwrap_or_default()
+            .person(answers)?,
+    })
+}
+
+/// The person of `--human speech`: the robots' lines spoken (and, with `print`, printed as
+/// `robot1: …` on standard output), yes/no heard.
 #[cfg(feature = "speech")]
-#[allow(dead_code)]
 pub fn speech_person(
     args: &SpeechArgs,
+    print: bool,
 ) -> anyhow::Result<std::sync::Arc<dyn grove_dialogue::Person>> {
     use grove_dialogue::speech::{Model, SpeechPerson};
     let model = Model::find()?;
@@ -148,15 +211,15 @@ pub fn speech_person(
         speaker(args)?,
         ears(args),
         model,
-        true,
+        print,
     )))
 }
 
 /// The person of `--human speech` (needs the `speech` feature).
 #[cfg(not(feature = "speech"))]
-#[allow(dead_code)]
 pub fn speech_person(
     _args: &SpeechArgs,
+    _print: bool,
 ) -> anyhow::Result<std::sync::Arc<dyn grove_dialogue::Person>> {
     Err(not_built("--human speech"))
 }

@@ -142,11 +142,18 @@ fn record() -> Result<Audio, EarsError> {
 /// Two recognizers with one grammar and the confidence needed to act.
 ///
 /// PocketSphinx held to a grammar always answers with *some* sentence of it, and its lattice
-/// posterior for a grammar search comes out as 1 whatever was said, so it gives no usable
-/// confidence. A listener therefore hears each utterance twice, through two analyses of the
-/// sound (16 kHz with a 512-point FFT, and 22.05 kHz with a 1024-point one): a guess forced
-/// on a word that was not clearly said tends to fall differently in the two, while clear
-/// speech comes out the same. Its confidence is 1 when both heard the same words, else 0.
+/// posterior for a grammar search comes out as 1 whatever was said (so do its per-word
+/// posteriors; its N-best list from a grammar lattice holds cut or unrelated sentences), so it
+/// gives no usable confidence. A listener therefore hears each utterance twice, through two
+/// configurations: 16 kHz with a 512-point FFT and the usual word insertion penalty, and
+/// 22.05 kHz with a 1024-point FFT and a word insertion penalty 130 times harsher
+/// ([`SECOND_WIP`]). A guess forced onto words that were not clearly said tends to fall
+/// differently in the two: most wrong sentences heard were a short word or phrase put in
+/// (`on the spoon`, `on you`, `blue cup` for `burger`), which the second, loath to add
+/// words, does not put in, while clear speech comes out the same (for yes/no, a single
+/// word, the second keeps the usual penalty). Its confidence is 1 when
+/// both heard the same words, else 0. Both know the grammar's words as CMUdict and as
+/// espeak-ng's British and American English say them ([`super::Pronunciations`]).
 pub struct Listener {
     recognizer: Recognizer,
     second: Recognizer,
@@ -156,6 +163,11 @@ pub struct Listener {
 
 /// The rate of the listener's second analysis (espeak-ng's own rate).
 const SECOND_RATE: u32 = 22_050;
+
+/// The word insertion penalty of the listener's second analysis (PocketSphinx's `-wip`; its
+/// default is 0.65). Measured on the round trip (README, "Speech"): 0.65 let 4 wrong trees
+/// of 100 through, 0.02 and 0.005 none on the test's sentences.
+pub const SECOND_WIP: &str = "0.005";
 
 impl Listener {
     /// A listener for `listening` over `vocabulary` (words the model cannot pronounce are
@@ -178,7 +190,18 @@ impl Listener {
         let grammar = SpokenGrammar::new(&vocabulary, listening);
         Ok(Listener {
             recognizer: Recognizer::new(model, &grammar)?,
-            second: Recognizer::at_rate(model, &grammar, SECOND_RATE)?,
+            second: Recognizer::configured(
+                model,
+                &grammar,
+                SECOND_RATE,
+                super::Pronunciations::WithAccents,
+                // One word (yes or no) has nothing to insert: the penalty only costs there.
+                if listening == Listening::YesNo {
+                    &[]
+                } else {
+                    &["-wip", SECOND_WIP]
+                },
+            )?,
             grammar,
             threshold,
         })

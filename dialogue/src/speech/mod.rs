@@ -35,7 +35,7 @@ pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};
 
 #[cfg(feature = "speech")]
-pub use listen::{Ears, EarsError, Listener};
+pub use listen::{Ears, EarsError, Listener, SECOND_WIP};
 #[cfg(feature = "speech")]
 pub use person::SpeechPerson;
 pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};

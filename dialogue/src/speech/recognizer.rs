@@ -164,15 +164,17 @@ impl Recognizer {
         grammar: &SpokenGrammar,
         rate: u32,
     ) -> Result<Recognizer, RecognizerError> {
-        Recognizer::configured(model, grammar, rate, Pronunciations::WithAccents)
+        Recognizer::configured(model, grammar, rate, Pronunciations::WithAccents, &[])
     }
 
-    /// A recognizer for `grammar` at `rate` Hz with the chosen `pronunciations`.
+    /// A recognizer for `grammar` at `rate` Hz with the chosen `pronunciations` and further
+    /// PocketSphinx settings (`tuning`, e.g. `["-wip", "0.005"]`).
     pub fn configured(
         model: &Model,
         grammar: &SpokenGrammar,
         rate: u32,
         pronunciations: Pronunciations,
+        tuning: &[&str],
     ) -> Result<Recognizer, RecognizerError> {
         let cmudict = model.dictionary_text()?;
         let words: std::collections::BTreeSet<String> = grammar.words().into_iter().collect();
@@ -198,7 +200,9 @@ impl Recognizer {
             Ok(()) => {
                 let jsgf = file.display().to_string();
                 let dict = dict_file.display().to_string();
-                Recognizer::with_search(model, &dict, &["-jsgf", &jsgf], rate)
+                let mut search = vec!["-jsgf", jsgf.as_str()];
+                search.extend_from_slice(tuning);
+                Recognizer::with_search(model, &dict, &search, rate)
             }
             Err((path, source)) => Err(RecognizerError::Grammar {
                 path: path.display().to_string(),
