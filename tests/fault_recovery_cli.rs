@@ -175,7 +175,7 @@ fn bad_recovery_input_is_one_clear_line() {
             vec!["--answers", answers.to_str().unwrap()],
             ":2: `perhaps` is not an answer",
         ),
-        (vec!["--human", "speech"], "`speech` is not a person's face"),
+        (vec!["--human", "robot"], "`robot` is not a person's face"),
     ];
     for (flags, expected) in cases {
         let out = grove()

@@ -52,6 +52,20 @@ fn without_the_feature_the_flags_say_how_to_build_with_speech() {
 }
 
 #[test]
+fn speech_flags_in_a_run_need_the_speaking_person() {
+    let dir = scratch("run-flags");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for scenario in ["scenarios/tea_human.yaml", "scenarios/eket_faults.yaml"] {
+        let scenario = root.join(scenario).display().to_string();
+        let out = grove(&["run", "--scenario", &scenario, "--audio", "a.wav"], &dir);
+        assert!(!out.status.success(), "{scenario}");
+        let err = text(&out.stderr);
+        assert!(err.contains("add --human speech"), "{scenario}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}
+
+#[test]
 fn speech_flags_without_speech_in_teach_are_refused() {
     let dir = scratch("teach-flags");
     let out = grove(&["teach", "--voice", "en-gb"], &dir);

@@ -127,7 +127,11 @@ pub struct Args {
 /// The person and the disturbances of a run with fault recovery (`--disturb`, `--answers`,
 /// `--human`); `None` when none of them was given.
 fn recovery(args: &Args, setup: &Setup) -> anyhow::Result<Option<(Disturbances, Arc<dyn Person>)>> {
-    if args.disturb.is_none() && args.answers.is_none() && args.human.is_none() {
+    if args.disturb.is_none()
+        && args.answers.is_none()
+        && args.human.is_none()
+        && !args.speech.any()
+    {
         return Ok(None);
     }
     let disturbances = match &args.disturb {
