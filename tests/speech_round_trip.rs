@@ -126,7 +126,7 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
     }
     // The goal (>= 90% right, no wrong tree acted on) holds on the default seed's
     // sentences (README, "Speech"); other seeds are guarded against getting worse than
-    // measured (seed 7: 84 right, 4 wrong of 100).
+    // measured (seed 7: 85 right, 4 wrong of 100; seed 11: 90 right, 1 wrong).
     let (least, most_wrong) = if seed == DEFAULT_SEED {
         (0.90, 0)
     } else {

@@ -165,8 +165,9 @@ pub struct Listener {
 const SECOND_RATE: u32 = 22_050;
 
 /// The word insertion penalty of the listener's second analysis (PocketSphinx's `-wip`; its
-/// default is 0.65). Measured on the round trip (README, "Speech"): 0.65 let 4 wrong trees
-/// of 100 through, 0.02 and 0.005 none on the test's sentences.
+/// default is 0.65). Measured on the round trip's 100 sentences (seed 2026; README,
+/// "Speech"): with 0.65 in both, 94 right and 4 wrong trees acted on; 0.02, 84 right and
+/// none wrong; 0.005, 95 right and none wrong.
 pub const SECOND_WIP: &str = "0.005";
 
 impl Listener {

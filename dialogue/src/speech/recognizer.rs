@@ -47,8 +47,6 @@ pub struct Model {
     pub hmm: PathBuf,
     /// The pronouncing dictionary (`…/cmudict-en-us.dict`).
     pub dict: PathBuf,
-    /// The phone language model (`…/en-us-phone.lm.bin`), for the phone loop.
-    pub phones: PathBuf,
 }
 
 impl Model {
@@ -57,13 +55,8 @@ impl Model {
         let model = Model {
             hmm: dir.join("en-us"),
             dict: dir.join("cmudict-en-us.dict"),
-            phones: dir.join("en-us-phone.lm.bin"),
         };
-        for needed in [
-            model.hmm.join("mdef"),
-            model.dict.clone(),
-            model.phones.clone(),
-        ] {
+        for needed in [model.hmm.join("mdef"), model.dict.clone()] {
             if !needed.is_file() {
                 return Err(RecognizerError::NoModel {
                     path: needed.display().to_string(),
@@ -127,7 +120,7 @@ pub struct Hypothesis {
     pub segments: Vec<Segment>,
 }
 
-/// One word (or phone, for a phone loop) of a hypothesis, where it lies and how well it fits.
+/// One word of a hypothesis, where it lies and how well it fits.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Segment {
     /// The word, lower case, as the dictionary spells it (`cup`, `<sil>`).
@@ -212,19 +205,6 @@ impl Recognizer {
         let _ = std::fs::remove_file(&file);
         let _ = std::fs::remove_file(&dict_file);
         result
-    }
-
-    /// A phone loop: any sequence of the model's phones (its phone language model), the
-    /// best acoustic fit any words could have, to measure a grammar's words against.
-    pub fn phone_loop(model: &Model, rate: u32) -> Result<Recognizer, RecognizerError> {
-        let phones = model.phones.display().to_string();
-        let dict = model.dict.display().to_string();
-        Recognizer::with_search(
-            model,
-            &dict,
-            &["-allphone", &phones, "-allphone_ci", "yes"],
-            rate,
-        )
     }
 
     fn with_search(
@@ -342,28 +322,6 @@ impl Recognizer {
             frames: self.decoder.n_frames(),
             segments,
         })
-    }
-}
-
-impl Recognizer {
-    /// The `n` best different word sequences of the last utterance decoded, with their path
-    /// scores (best first; the lattice of `-bestpath yes`).
-    pub fn alternatives(&self, n: usize) -> Vec<(String, i32)> {
-        let mut out: Vec<(String, i32)> = Vec::new();
-        for (hyp, score) in self.decoder.nbest(n * 20) {
-            let words: Vec<String> = hyp
-                .split_whitespace()
-                .map(str::to_ascii_lowercase)
-                .collect();
-            let text = words.join(" ");
-            if !out.iter().any(|(t, _)| *t == text) {
-                out.push((text, score));
-            }
-            if out.len() >= n {
-                break;
-            }
-        }
-        out
     }
 }
 

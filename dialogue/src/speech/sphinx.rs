@@ -32,11 +32,6 @@ struct ps_decoder_t {
 struct ps_seg_t {
     _private: [u8; 0],
 }
-#[allow(non_camel_case_types)]
-#[repr(C)]
-struct ps_nbest_t {
-    _private: [u8; 0],
-}
 
 extern "C" {
     fn cmd_ln_parse_r(
@@ -73,10 +68,6 @@ extern "C" {
         out_lback: *mut i32,
     ) -> i32;
     fn ps_seg_free(seg: *mut ps_seg_t);
-    fn ps_nbest(ps: *mut ps_decoder_t) -> *mut ps_nbest_t;
-    fn ps_nbest_next(nbest: *mut ps_nbest_t) -> *mut ps_nbest_t;
-    fn ps_nbest_hyp(nbest: *mut ps_nbest_t, out_score: *mut i32) -> *const c_char;
-    fn ps_nbest_free(nbest: *mut ps_nbest_t);
 }
 
 /// One word of the best path as PocketSphinx reports it.
@@ -200,31 +191,6 @@ impl Decoder {
                     break;
                 }
                 seg = ps_seg_next(seg);
-            }
-        }
-        out
-    }
-
-    /// Up to `n` hypotheses of the last utterance from its lattice, best first, with their
-    /// path scores (the same words may come more than once, by different paths).
-    pub fn nbest(&self, n: usize) -> Vec<(String, i32)> {
-        let mut out = Vec::new();
-        // SAFETY: a live decoder whose last utterance has a lattice (`-bestpath yes`), else
-        // `ps_nbest` gives null; each hypothesis is copied while current, the iterator freed
-        // by `ps_nbest_next` at its end or here when left early.
-        unsafe {
-            let mut it = ps_nbest(self.raw);
-            while !it.is_null() {
-                if out.len() >= n {
-                    ps_nbest_free(it);
-                    break;
-                }
-                let mut score = 0;
-                let hyp = ps_nbest_hyp(it, &mut score);
-                if !hyp.is_null() {
-                    out.push((CStr::from_ptr(hyp).to_string_lossy().into_owned(), score));
-                }
-                it = ps_nbest_next(it);
             }
         }
         out
