@@ -13,7 +13,7 @@ use grove_agents::human_team::{
 };
 use grove_agents::intent::Method;
 use grove_agents::Scenario;
-use grove_dialogue::ScriptedPerson;
+use grove_dialogue::Person;
 use grove_framework::picture;
 use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener};
 use grove_framework::task::write_atomically;
@@ -85,15 +85,13 @@ fn setup(args: &Args) -> anyhow::Result<HumanSetup> {
 /// Runs `grove run` with people.
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     let setup = setup(args)?;
-    let person = match &args.answers {
-        Some(path) => ScriptedPerson::load(path)?,
-        None => ScriptedPerson::always_yes(),
-    };
+    let person =
+        super::speech::run_person(args.human, args.answers.as_deref(), args.json, &args.speech)?;
     // The monitor shows the run's JSON lines, the people's included.
     let server = super::run::serve_monitor(args, &setup.tree, &setup.names())?;
     let hub = server.as_ref().map(|(_, hub)| hub.clone());
     let started = std::time::Instant::now();
-    let run = execute(&setup, args, Arc::new(person), hub.clone())?;
+    let run = execute(&setup, args, person, hub.clone())?;
     let wall = started.elapsed();
     if let Some(hub) = &hub {
         for e in run.separation_events() {
@@ -108,7 +106,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
 fn execute(
     setup: &HumanSetup,
     args: &Args,
-    person: Arc<ScriptedPerson>,
+    person: Arc<dyn Person>,
     hub: Option<Arc<Hub>>,
 ) -> anyhow::Result<HumanRun> {
     let json = args.json;

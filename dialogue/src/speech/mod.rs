@@ -15,6 +15,7 @@
 mod audio;
 mod grammar;
 mod heard;
+mod pronounce;
 mod vocabulary;
 
 #[cfg(feature = "speech")]
@@ -24,6 +25,8 @@ mod person;
 #[cfg(feature = "speech")]
 mod recognizer;
 #[cfg(feature = "speech")]
+mod sphinx;
+#[cfg(feature = "speech")]
 mod voice;
 
 pub use audio::{load_for_model, to_wav, Audio, AudioError, MODEL_RATE};
@@ -32,11 +35,14 @@ pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};
 
 #[cfg(feature = "speech")]
-pub use listen::{Ears, EarsError, Listener};
+pub use listen::{Ears, EarsError, Listener, SECOND_WIP};
 #[cfg(feature = "speech")]
 pub use person::SpeechPerson;
+pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
 #[cfg(feature = "speech")]
-pub use recognizer::{Hypothesis, Model, Recognizer, RecognizerError, DEBIAN_MODEL_DIR};
+pub use recognizer::{
+    Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,
+};
 #[cfg(feature = "speech")]
 pub use voice::{
     installed_voices, render, Mouth, Speaker, VoiceError, Voices, DEFAULT_PITCH, DEFAULT_SPEED,
