@@ -12,8 +12,10 @@
 //! able peer may still be on its way).
 //!
 //! A leaf is never left with no able agent while one lives: the agent with the highest chance
-//! never defers (nobody is abler), a dead peer's word no longer counts, and a peer that has used
-//! its attempts on the leaf tells 0.
+//! never defers (nobody is abler), a dead peer's word no longer counts, a peer that has used
+//! its attempts on the leaf or cannot do it at all (out of reach) tells 0, and nobody waits
+//! longer than [`PATIENCE`] for an abler peer that may never be free (one holding an object
+//! for a WHILE whose action this leaf is).
 
 use super::protocol::AgentIx;
 use std::collections::{BTreeMap, HashMap};
@@ -32,6 +34,10 @@ pub const MUCH_ABLER: f64 = 0.1;
 /// not told their chance for it yet.
 pub const GRACE: Duration = Duration::from_millis(500);
 
+/// How long after a leaf became offerable an agent leaves it to an abler peer at most; after
+/// that it tries itself.
+pub const PATIENCE: Duration = Duration::from_secs(30);
+
 /// What one goal node knows of its own and its peers' chances for its leaf children.
 #[derive(Debug, Default)]
 pub(crate) struct Abilities {
@@ -42,6 +48,9 @@ pub(crate) struct Abilities {
     /// Per child: until when (virtual nanoseconds) to wait for untold peers, and whether a
     /// wake-up for then was asked for.
     grace: HashMap<usize, (u64, bool)>,
+    /// Per child: when (virtual nanoseconds) it became offerable, and the last wake-up asked
+    /// for the end of a wait.
+    since: HashMap<usize, (u64, Option<u64>)>,
 }
 
 /// Why an agent does not take a leaf now.
@@ -49,8 +58,8 @@ pub(crate) struct Abilities {
 pub(crate) enum Defer {
     /// Take it.
     No,
-    /// A living peer is able and abler.
-    ToAbler,
+    /// A living peer is able and abler: wait for it until this virtual instant (nanoseconds).
+    ToAbler(u64),
     /// Some living peer has not told its chance yet, until this virtual instant (nanoseconds).
     Untold(u64),
 }
@@ -81,6 +90,7 @@ impl Abilities {
     pub fn offerable(&mut self, child: usize, now: u64) {
         let until = now.saturating_add(GRACE.as_nanos().try_into().unwrap_or(u64::MAX));
         self.grace.entry(child).or_insert((until, false));
+        self.since.entry(child).or_insert((now, None));
     }
 
     /// Peer `from` told its chance for `child`.
@@ -106,7 +116,14 @@ impl Abilities {
                 .is_some_and(|&c| c >= CONFIDENT && c >= mine + MUCH_ABLER)
         });
         if abler {
-            return Defer::ToAbler;
+            let patience: u64 = PATIENCE.as_nanos().try_into().unwrap_or(u64::MAX);
+            return match self.since.get(&child) {
+                Some(&(since, _)) if now < since.saturating_add(patience) => {
+                    Defer::ToAbler(since.saturating_add(patience))
+                }
+                Some(_) => Defer::No,
+                None => Defer::ToAbler(now.saturating_add(patience)),
+            };
         }
         let untold = live
             .iter()
@@ -114,6 +131,18 @@ impl Abilities {
         match self.grace.get(&child) {
             Some(&(until, _)) if untold && now < until => Defer::Untold(until),
             _ => Defer::No,
+        }
+    }
+
+    /// Whether a wake-up at `until`, the end of a wait for an abler peer on `child`, is still
+    /// to be asked for (true once per instant).
+    pub fn wake_for_patience(&mut self, child: usize, until: u64) -> bool {
+        match self.since.get_mut(&child) {
+            Some((_, asked)) if *asked != Some(until) => {
+                *asked = Some(until);
+                true
+            }
+            _ => false,
         }
     }
 
@@ -148,7 +177,10 @@ mod tests {
         );
         assert_eq!(a.defer(0, 0.3, &[A, B], late), Defer::No);
         a.hear(0, A, 0.99);
-        assert_eq!(a.defer(0, 0.3, &[A, B], late), Defer::ToAbler);
+        assert_eq!(
+            a.defer(0, 0.3, &[A, B], late),
+            Defer::ToAbler(PATIENCE.as_nanos() as u64)
+        );
         // A dead peer's word does not count; an able agent never defers.
         assert_eq!(a.defer(0, 0.3, &[B], late), Defer::No);
         assert_eq!(a.defer(0, 0.96, &[A, B], 0), Defer::No);
@@ -159,7 +191,15 @@ mod tests {
         // A peer only a little abler is not waited for.
         a.hear(0, A, 0.97);
         assert_eq!(a.defer(0, 0.9, &[A, B], 0), Defer::No);
-        assert_eq!(a.defer(0, 0.8, &[A, B], 0), Defer::ToAbler);
+        assert_eq!(
+            a.defer(0, 0.8, &[A, B], 0),
+            Defer::ToAbler(PATIENCE.as_nanos() as u64)
+        );
+        // Nobody waits past PATIENCE for an abler peer (it may never be free).
+        let patient = PATIENCE.as_nanos() as u64;
+        assert_eq!(a.defer(0, 0.8, &[A, B], patient), Defer::No);
+        assert!(a.wake_for_patience(0, patient));
+        assert!(!a.wake_for_patience(0, patient));
         // The ablest never defers, even below CONFIDENT.
         a.hear(1, A, 0.97);
         a.offerable(1, 0);

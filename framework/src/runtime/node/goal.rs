@@ -178,7 +178,11 @@ impl GoalState {
                     self.tally
                         .abilities
                         .offerable(i, out.ctx.recorder.now_nanos());
-                    self.tell_ability(i, chance, out);
+                    // An agent that cannot do the leaf at all (out of its reach) is no one to
+                    // wait for, however well it would grasp.
+                    let can = bound > 0.0
+                        && leaf.behaviour.potential(&leaf.leaf, out.ctx.body.as_ref()) > 0.0;
+                    self.tell_ability(i, if can { chance } else { 0.0 }, out);
                 }
             }
             // Out of attempts: peers must not wait for this agent.
@@ -432,7 +436,12 @@ impl Node<'_> {
                     let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
                     match g.tally.abilities.defer(i, mine, live, now) {
                         Defer::No => {}
-                        Defer::ToAbler => continue,
+                        Defer::ToAbler(until) => {
+                            if g.tally.abilities.wake_for_patience(i, until) {
+                                wake_at(out, until.saturating_sub(now));
+                            }
+                            continue;
+                        }
                         Defer::Untold(until) => {
                             if g.tally.abilities.wake_needed(i) {
                                 wake_at(out, until.saturating_sub(now));
