@@ -175,6 +175,29 @@ impl Body for SimBody {
         })
     }
 
+    /// As [`Body::capability`] with the gripper at the object: the distance score is 1, the
+    /// grasp score and reach are those of the object where it lies (they do not depend on the
+    /// arm), so potentials built from it bound every potential the arm's motion can give.
+    fn best_capability(&self, object: &str) -> Option<Capability> {
+        let mut cap = self.capability(object)?;
+        if cap.reachable || cap.grasp_score > 0.0 {
+            cap.distance_score = 1.0;
+        }
+        Some(cap)
+    }
+
+    /// The simulator's outcome model: the chance its grasp score gives
+    /// ([`grasp::success_probability`]); 0 for an object another robot or the person holds.
+    fn grasp_chance(&self, object: &str) -> Option<f64> {
+        let mut w = lock(&self.world);
+        let o = w.object(object)?;
+        if w.objects[o].held_by.is_some_and(|r| r != self.robot) || w.person_holds(o) {
+            return Some(0.0);
+        }
+        let score = w.grasp_score(self.robot, o);
+        Some(f64::from(grasp::success_probability(score)))
+    }
+
     fn locate(&self, object: &str) -> Option<Point3<f32>> {
         let w = lock(&self.world);
         let o = w.object(object)?;

@@ -54,10 +54,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         distributed: Default::default(),
         person: None,
         answers: None,
-        method: "bayes".into(),
+        method: "bayes-path".into(),
         stop_distance: None,
         slow_distance: None,
         disturb: None,
         human: None,
+        speech: Default::default(),
     })
 }

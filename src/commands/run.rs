@@ -6,7 +6,7 @@ use anyhow::Context;
 use grove_agents::disturb::Disturbances;
 use grove_agents::recovery::run_disturbed;
 use grove_agents::{robots_from_arg, Metric, Scenario, Setup};
-use grove_dialogue::person::{Face, Person, TerminalPerson};
+use grove_dialogue::person::Person;
 use grove_framework::picture;
 use grove_framework::runtime::{
     block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener, RunReport,
@@ -100,8 +100,9 @@ pub struct Args {
     /// a map from people, `human-1`, to such lists). Without it, the nearest eligible first.
     #[arg(long, value_name = "FILE")]
     pub person: Option<PathBuf>,
-    /// The intent recogniser watching people: bayes, dissertation or dissertation-motion.
-    #[arg(long, value_name = "NAME", default_value = "bayes")]
+    /// The intent recogniser watching people: bayes, bayes-path, dissertation or
+    /// dissertation-motion.
+    #[arg(long, value_name = "NAME", default_value = "bayes-path")]
     pub method: String,
     /// Robots never move within this distance (metres) of a person's hand.
     #[arg(long, value_name = "M", value_parser = parse_seconds)]
@@ -117,21 +118,24 @@ pub struct Args {
     /// one `yes` or `no` a line, used in order (then `yes` to everything).
     #[arg(long, value_name = "FILE")]
     pub answers: Option<PathBuf>,
-    /// Who answers the robots: `scripted` (the answers file, the default) or `terminal` (the
-    /// robot's lines printed, yes/no read from the keyboard).
-    #[arg(long, value_name = "FACE", value_parser = face)]
-    pub human: Option<Face>,
-}
-
-/// Reads `--human`: `scripted` or `terminal`.
-pub fn face(s: &str) -> Result<Face, String> {
-    s.parse()
+    /// Who answers the robots: `scripted` (the answers file, the default), `terminal` (the
+    /// robot's lines printed, yes/no read from the keyboard) or `speech` (spoken by espeak-ng,
+    /// heard by PocketSphinx; feature `speech`).
+    #[arg(long, value_name = "FACE", value_parser = super::speech::human)]
+    pub human: Option<super::speech::Human>,
+    /// The speaking person's flags (`--audio FILE`, `--voice`, `--speak-to DIR`).
+    #[command(flatten)]
+    pub speech: super::speech::SpeechArgs,
 }
 
 /// The person and the disturbances of a run with fault recovery (`--disturb`, `--answers`,
 /// `--human`); `None` when none of them was given.
 fn recovery(args: &Args, setup: &Setup) -> anyhow::Result<Option<(Disturbances, Arc<dyn Person>)>> {
-    if args.disturb.is_none() && args.answers.is_none() && args.human.is_none() {
+    if args.disturb.is_none()
+        && args.answers.is_none()
+        && args.human.is_none()
+        && !args.speech.any()
+    {
         return Ok(None);
     }
     let disturbances = match &args.disturb {
@@ -144,16 +148,9 @@ fn recovery(args: &Args, setup: &Setup) -> anyhow::Result<Option<(Disturbances, 
         }
         None => Disturbances::none(),
     };
-    let face = args.human.unwrap_or_default();
-    let person: Arc<dyn Person> = match (face, args.json, &args.answers) {
-        // With --json standard output is JSON lines alone: the robot speaks on standard error.
-        (Face::Terminal, true, None) => Arc::new(TerminalPerson::new(
-            std::io::BufReader::new(std::io::stdin()),
-            std::io::stderr(),
-            "the terminal",
-        )),
-        (face, _, answers) => face.person(answers.as_deref())?,
-    };
+    // With --json standard output is JSON lines alone: the robot speaks on standard error.
+    let person =
+        super::speech::run_person(args.human, args.answers.as_deref(), args.json, &args.speech)?;
     Ok(Some((disturbances, person)))
 }
 
@@ -258,29 +255,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         args.seed,
         args.metric.into(),
     )?;
-    let server = match &args.monitor {
-        Some(addr) => {
-            let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
-            let title = format!(
-                "grove run: {} agents, seed {}{}",
-                agents.len(),
-                args.seed.unwrap_or(1),
-                if args.realtime {
-                    ", wall clock"
-                } else {
-                    ", virtual time"
-                }
-            );
-            let hub = Arc::new(Hub::new(monitor::meta(&title, Some(&setup.tree), &agents)));
-            let server = monitor::start(addr, hub.clone())?;
-            if let Some(n) = args.monitor_wait {
-                eprintln!("grove: waiting for {n} clients on /events");
-                hub.wait_for_clients(n);
-            }
-            Some((server, hub))
-        }
-        None => None,
-    };
+    let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
+    let server = serve_monitor(&args, &setup.tree, &agents)?;
     let show_progress =
         args.progress || (!args.no_progress && !args.json && std::io::stderr().is_terminal());
     let bar = show_progress.then(|| progress::LeafBar::new(&setup.tree));
@@ -292,6 +268,45 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         bar.finish();
     }
     let code = finish(&setup, &report?, &args)?;
+    end_monitor(server, wall, &args)?;
+    Ok(code)
+}
+
+/// With `--monitor`: starts serving the page of `tree` and `agents` (waiting for
+/// `--monitor-wait` clients); its hub takes the run's JSON lines. `None` without `--monitor`.
+pub(crate) fn serve_monitor(
+    args: &Args,
+    tree: &Tree,
+    agents: &[String],
+) -> anyhow::Result<Option<(monitor::Server, Arc<Hub>)>> {
+    let Some(addr) = &args.monitor else {
+        return Ok(None);
+    };
+    let title = format!(
+        "grove run: {} agents, seed {}{}",
+        agents.len(),
+        args.seed.unwrap_or(1),
+        if args.realtime {
+            ", wall clock"
+        } else {
+            ", virtual time"
+        }
+    );
+    let hub = Arc::new(Hub::new(monitor::meta(&title, Some(tree), agents)));
+    let server = monitor::start(addr, hub.clone())?;
+    if let Some(n) = args.monitor_wait {
+        eprintln!("grove: waiting for {n} clients on /events");
+        hub.wait_for_clients(n);
+    }
+    Ok(Some((server, hub)))
+}
+
+/// After the run: ends the monitor's stream and serves on as `--monitor-linger` says.
+pub(crate) fn end_monitor(
+    server: Option<(monitor::Server, Arc<Hub>)>,
+    wall: Duration,
+    args: &Args,
+) -> anyhow::Result<()> {
     if let Some((server, hub)) = server {
         hub.finish();
         eprintln!(
@@ -300,7 +315,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
         monitor::linger(server, args.monitor_linger)?;
     }
-    Ok(code)
+    Ok(())
 }
 
 fn execute(
