@@ -51,6 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         monitor_wait: None,
         progress: false,
         no_progress: false,
+        distributed: Default::default(),
         person: None,
         answers: None,
         method: "bayes-path".into(),

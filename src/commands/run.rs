@@ -93,6 +93,9 @@ pub struct Args {
     /// Show no progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// One process per agent (`--processes` and its options).
+    #[command(flatten)]
+    pub distributed: crate::processes::LaunchArgs,
     /// The order a simulated person goes for objects in: a YAML/JSON list of object names (or
     /// a map from people, `human-1`, to such lists). Without it, the nearest eligible first.
     #[arg(long, value_name = "FILE")]
@@ -239,6 +242,9 @@ pub fn setup(
 
 /// Runs `grove run`.
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    if args.distributed.processes {
+        return crate::processes::launch::run(&args);
+    }
     if super::run_human::wanted(&args)? {
         return super::run_human::run(&args);
     }
