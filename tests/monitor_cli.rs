@@ -224,3 +224,35 @@ fn clients_connected_before_the_start_see_the_whole_run_live() {
         assert_eq!(lines, json);
     }
 }
+
+#[test]
+fn a_team_over_processes_is_served_too() {
+    // The launcher's merged stream is what the monitor serves, as for a run in one process.
+    let served = Served::start(&[
+        "run",
+        "--task",
+        TEA_TIME,
+        "--processes",
+        "--speed",
+        "50",
+        "--json",
+        "--monitor",
+        "127.0.0.1:0",
+        "--monitor-linger",
+        "300",
+    ]);
+    let stream = events(&served.addr);
+    let (_, meta) = get(&served.addr, "/meta");
+    let meta: serde_json::Value = serde_json::from_str(&meta).expect("/meta is JSON");
+    assert_eq!(meta["agents"], serde_json::json!(["robot1", "robot2"]));
+    let stdout = served.stop();
+    let json: Vec<String> = stdout.lines().map(str::to_string).collect();
+    assert!(json.len() > 20, "{stdout}");
+    assert_eq!(stream.lines, json, "/events carries exactly the merged lines");
+    let agents: std::collections::BTreeSet<String> = json
+        .iter()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter_map(|v| v["agent"].as_str().map(str::to_string))
+        .collect();
+    assert_eq!(agents.len(), 2, "both processes' lines are there");
+}
