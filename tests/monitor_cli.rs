@@ -248,7 +248,10 @@ fn a_team_over_processes_is_served_too() {
     let stdout = served.stop();
     let json: Vec<String> = stdout.lines().map(str::to_string).collect();
     assert!(json.len() > 20, "{stdout}");
-    assert_eq!(stream.lines, json, "/events carries exactly the merged lines");
+    assert_eq!(
+        stream.lines, json,
+        "/events carries exactly the merged lines"
+    );
     let agents: std::collections::BTreeSet<String> = json
         .iter()
         .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())

@@ -318,6 +318,61 @@ pub(crate) fn end_monitor(
     Ok(())
 }
 
+/// What a run injects into its team (`--max-delay`, `--drop`, `--duplicate`, `--node-panics`,
+/// `--kill`, `--late`), read once from the arguments and applied the same way with or without
+/// people in the team.
+pub(crate) struct Faults {
+    seed: u64,
+    max_delay: Option<u64>,
+    link: LinkFaults,
+    node_panics: f64,
+    kills: Vec<(String, f64)>,
+    lates: Vec<(String, f64)>,
+}
+
+impl Faults {
+    /// The faults `args` ask for.
+    pub(crate) fn of(args: &Args) -> Faults {
+        let seed = args.seed.unwrap_or(1);
+        Faults {
+            seed,
+            max_delay: args.max_delay,
+            link: LinkFaults {
+                drop: args.drop.unwrap_or(0.0),
+                duplicate: args.duplicate.unwrap_or(0.0),
+                seed,
+            },
+            node_panics: args.node_panics.unwrap_or(0.0),
+            kills: args.kill.clone(),
+            lates: args.late.clone(),
+        }
+    }
+
+    /// `team` with these faults.
+    pub(crate) fn apply(
+        self,
+        mut team: grove_framework::runtime::Team,
+    ) -> grove_framework::runtime::Team {
+        if let Some(ms) = self.max_delay {
+            team = team.delays(Delays {
+                min: Duration::ZERO,
+                max: Duration::from_millis(ms),
+                seed: self.seed,
+            });
+        }
+        team = team
+            .link_faults(self.link)
+            .node_panics(self.node_panics, self.seed);
+        for (name, t) in self.kills {
+            team = team.kill(name, Duration::from_secs_f64(t));
+        }
+        for (name, t) in self.lates {
+            team = team.late(name, Duration::from_secs_f64(t));
+        }
+        team
+    }
+}
+
 fn execute(
     setup: &Setup,
     args: &Args,
@@ -325,16 +380,7 @@ fn execute(
     bar: Option<progress::LeafBar>,
 ) -> anyhow::Result<RunReport> {
     let json = args.json;
-    let seed = args.seed.unwrap_or(1);
-    let max_delay = args.max_delay;
-    let faults = LinkFaults {
-        drop: args.drop.unwrap_or(0.0),
-        duplicate: args.duplicate.unwrap_or(0.0),
-        seed,
-    };
-    let node_panics = args.node_panics.unwrap_or(0.0);
-    let kills = args.kill.clone();
-    let lates = args.late.clone();
+    let faults = Faults::of(args);
     let recovery = recovery(args, setup)?;
     let job = async move {
         let configure = |mut team: grove_framework::runtime::Team| {
@@ -354,21 +400,7 @@ fn execute(
             if let Some(listener) = fan_out(sinks) {
                 team = team.listener(listener);
             }
-            if let Some(ms) = max_delay {
-                team = team.delays(Delays {
-                    min: Duration::ZERO,
-                    max: Duration::from_millis(ms),
-                    seed,
-                });
-            }
-            team = team.link_faults(faults).node_panics(node_panics, seed);
-            for (name, t) in kills {
-                team = team.kill(name, Duration::from_secs_f64(t));
-            }
-            for (name, t) in lates {
-                team = team.late(name, Duration::from_secs_f64(t));
-            }
-            team
+            faults.apply(team)
         };
         match recovery {
             Some((disturbances, person)) => {

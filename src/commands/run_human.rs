@@ -15,13 +15,12 @@ use grove_agents::intent::Method;
 use grove_agents::Scenario;
 use grove_dialogue::Person;
 use grove_framework::picture;
-use grove_framework::runtime::{block_on_realtime, block_on_virtual, Delays, LinkFaults, Listener};
+use grove_framework::runtime::{block_on_realtime, block_on_virtual, Listener};
 use grove_framework::task::write_atomically;
 use grove_framework::trace::Event;
 use std::io::Write;
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::Duration;
 
 /// Whether this run has people in its team.
 pub fn wanted(args: &Args) -> anyhow::Result<bool> {
@@ -110,16 +109,7 @@ fn execute(
     hub: Option<Arc<Hub>>,
 ) -> anyhow::Result<HumanRun> {
     let json = args.json;
-    let seed = args.seed.unwrap_or(1);
-    let faults = LinkFaults {
-        drop: args.drop.unwrap_or(0.0),
-        duplicate: args.duplicate.unwrap_or(0.0),
-        seed,
-    };
-    let max_delay = args.max_delay;
-    let node_panics = args.node_panics.unwrap_or(0.0);
-    let kills = args.kill.clone();
-    let lates = args.late.clone();
+    let faults = super::run::Faults::of(args);
     let job = async move {
         setup
             .run(person, |mut team| {
@@ -136,21 +126,7 @@ fn execute(
                 if let Some(listener) = fan_out(sinks) {
                     team = team.listener(listener);
                 }
-                if let Some(ms) = max_delay {
-                    team = team.delays(Delays {
-                        min: Duration::ZERO,
-                        max: Duration::from_millis(ms),
-                        seed,
-                    });
-                }
-                team = team.link_faults(faults).node_panics(node_panics, seed);
-                for (name, t) in kills {
-                    team = team.kill(name, Duration::from_secs_f64(t));
-                }
-                for (name, t) in lates {
-                    team = team.late(name, Duration::from_secs_f64(t));
-                }
-                team
+                faults.apply(team)
             })
             .await
     };

@@ -860,6 +860,12 @@ fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId
         t.abort();
     }
     ctx.body.halt();
+    let_go(core, ctx, leaf);
+}
+
+/// The agent stops its attempt at `leaf` (its behaviour already stopped): nothing held, nothing
+/// left to report, the leaf's contest given up, and the arm withdrawn (`Withdrawn` when back).
+fn let_go(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId) {
     core.held = false;
     core.release = None;
     core.unreported_end = None;
@@ -902,16 +908,7 @@ fn settled(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
         t.abort();
     }
     *hold(&rig.current) = None;
-    core.held = false;
-    core.release = None;
-    core.unreported_end = None;
-    core.unreported_hold = None;
-    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
-    let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
-    tokio::spawn(async move {
-        body.withdraw().await;
-        slot.tell(AgentMsg::Withdrawn { leaf });
-    });
+    let_go(core, ctx, leaf);
     match outcome {
         Some(outcome) => {
             core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
