@@ -302,9 +302,16 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             {
                 p.killed = true;
                 p.kill();
+                // When it really died: after SIGKILL took effect (`kill` waits for the exit),
+                // so nothing the process printed is stamped later; the launcher looks every
+                // 20 ms.
+                let died_t = SystemTime::now()
+                    .duration_since(epoch)
+                    .unwrap_or_default()
+                    .as_secs_f64()
+                    * args.distributed.speed;
                 let dead = Event {
-                    // When it really died (the launcher looks every 20 ms).
-                    t: now_t.max(k.t),
+                    t: died_t.max(k.t),
                     agent: k.name.clone(),
                     path: Path::root(),
                     kind: EventKind::Dead {
