@@ -128,25 +128,34 @@ fn sigkill_of_one_agent_mid_task_others_finish_and_redo_its_leaf_once() {
     let tree = "(AND (PLACE a) (PLACE b) (PLACE c) (PLACE d))";
     let t = mid_first_leaf(tree, "2", "robot2");
     let at = format!("robot2@{t:.2}");
-    let trace = run_checked(tree, "2", &["--speed", "20", "--kill", &at]);
-    let dead = trace
-        .events
-        .iter()
-        .find(|e| e.agent == "robot2" && matches!(e.kind, EventKind::Dead { .. }))
-        .expect("the kill is in the trace");
-    let leaf = working_at(&trace, "robot2", dead.t)
-        .expect("robot2 was at work on a leaf when it was killed");
-    // Redone by robot1, once: the checker already refuses a leaf carried out twice.
-    let redone = trace.events.iter().filter(|e| {
-        e.agent == "robot1"
-            && e.t >= dead.t
-            && matches!(&e.kind, EventKind::State { node, state: NodeState::Working } if *node == leaf)
-    });
-    assert_eq!(redone.count(), 1, "{leaf} redone once by robot1");
-    assert!(!trace
-        .events
-        .iter()
-        .any(|e| e.agent == "robot2" && e.t > dead.t));
+    // The kill is aimed at the middle of robot2's first leaf in one process; over processes on
+    // a loaded machine the start can shift so that it falls between two leaves. Every run must
+    // finish, pass the checker and hear nothing from robot2 after its death; up to three runs
+    // are made for one whose kill falls mid-leaf, which robot1 must then redo once.
+    for _ in 0..3 {
+        let trace = run_checked(tree, "2", &["--speed", "20", "--kill", &at]);
+        let dead = trace
+            .events
+            .iter()
+            .find(|e| e.agent == "robot2" && matches!(e.kind, EventKind::Dead { .. }))
+            .expect("the kill is in the trace");
+        assert!(!trace
+            .events
+            .iter()
+            .any(|e| e.agent == "robot2" && e.t > dead.t));
+        let Some(leaf) = working_at(&trace, "robot2", dead.t) else {
+            continue;
+        };
+        // Redone by robot1, once: the checker already refuses a leaf carried out twice.
+        let redone = trace.events.iter().filter(|e| {
+            e.agent == "robot1"
+                && e.t >= dead.t
+                && matches!(&e.kind, EventKind::State { node, state: NodeState::Working } if *node == leaf)
+        });
+        assert_eq!(redone.count(), 1, "{leaf} redone once by robot1");
+        return;
+    }
+    panic!("in three runs the kill never fell while robot2 was at work on a leaf");
 }
 
 #[test]
