@@ -448,19 +448,25 @@ fn finish(setup: &Setup, report: &RunReport, args: &Args) -> anyhow::Result<Exit
             println!("timing diagram: {}", path.display());
         }
     }
+    Ok(exit_code(report))
+}
+
+/// A run's exit status: success when the task was completed; otherwise failure, with the
+/// reason on standard error (what stalled, or that time ran out).
+pub(crate) fn exit_code(report: &RunReport) -> ExitCode {
     if report.completed {
-        Ok(ExitCode::SUCCESS)
-    } else if let Some(stall) = &report.stall {
+        return ExitCode::SUCCESS;
+    }
+    if let Some(stall) = &report.stall {
         eprintln!(
             "grove: the task cannot be finished (at {:.1} virtual seconds): {stall}",
             report.makespan
         );
-        Ok(ExitCode::FAILURE)
     } else {
         eprintln!(
             "grove: the task was not finished after {:.1} virtual seconds",
             report.makespan
         );
-        Ok(ExitCode::FAILURE)
     }
+    ExitCode::FAILURE
 }

@@ -164,19 +164,5 @@ fn finish(setup: &HumanSetup, run: &HumanRun, args: &Args) -> anyhow::Result<Exi
             println!("timing diagram: {}", path.display());
         }
     }
-    if report.completed {
-        Ok(ExitCode::SUCCESS)
-    } else if let Some(stall) = &report.stall {
-        eprintln!(
-            "grove: the task cannot be finished (at {:.1} virtual seconds): {stall}",
-            report.makespan
-        );
-        Ok(ExitCode::FAILURE)
-    } else {
-        eprintln!(
-            "grove: the task was not finished after {:.1} virtual seconds",
-            report.makespan
-        );
-        Ok(ExitCode::FAILURE)
-    }
+    Ok(super::run::exit_code(report))
 }
