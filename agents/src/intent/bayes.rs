@@ -265,13 +265,7 @@ impl IntentRecognizer for BayesRecognizer {
     }
 
     fn status(&self) -> Vec<ObjectStatus> {
-        (0..self.state.targets.len())
-            .map(|i| ObjectStatus {
-                chance: self.posterior[i],
-                started: self.state.started == Some(i),
-                done: self.state.done[i],
-            })
-            .collect()
+        self.state.status(|i| self.posterior[i])
     }
 
     fn mark_done(&mut self, object: usize) {

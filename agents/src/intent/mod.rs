@@ -209,6 +209,17 @@ impl ReachState {
         self.started = None;
         self.origin = None;
     }
+
+    /// Every object's status, its chance being `chance(i)` (each method scores its own way).
+    fn status(&self, chance: impl Fn(usize) -> f64) -> Vec<ObjectStatus> {
+        (0..self.targets.len())
+            .map(|i| ObjectStatus {
+                chance: chance(i),
+                started: self.started == Some(i),
+                done: self.done[i],
+            })
+            .collect()
+    }
 }
 
 /// The cosine of the angle between `a` and `b`; `None` when either is (nearly) zero, where

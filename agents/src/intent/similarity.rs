@@ -199,13 +199,7 @@ impl IntentRecognizer for SimilarityRecognizer {
     }
 
     fn status(&self) -> Vec<ObjectStatus> {
-        (0..self.state.targets.len())
-            .map(|i| ObjectStatus {
-                chance: f64::from(self.chance[i]),
-                started: self.state.started == Some(i),
-                done: self.state.done[i],
-            })
-            .collect()
+        self.state.status(|i| f64::from(self.chance[i]))
     }
 
     fn mark_done(&mut self, object: usize) {
