@@ -92,6 +92,21 @@ pub(crate) struct LeafState {
 }
 
 impl LeafState {
+    /// Ends this agent's claim if it is at work on the leaf (working, or holding for a WHILE):
+    /// the claim is free again; its stamp, and whether it was a hold. `None`, the claim left
+    /// as it was, otherwise.
+    fn end_claim(&mut self) -> Option<(Stamp, bool)> {
+        let ended = match std::mem::replace(&mut self.claim, Claim::Free) {
+            Claim::Working { stamp } => (stamp, false),
+            Claim::Holding { stamp } => (stamp, true),
+            other => {
+                self.claim = other;
+                return None;
+            }
+        };
+        Some(ended)
+    }
+
     pub fn new(release_at_once: bool) -> LeafState {
         LeafState {
             claim: Claim::Free,
@@ -230,13 +245,8 @@ impl Node<'_> {
     fn withdraw(&mut self) {
         let out = self.out;
         let Some(l) = self.leaf() else { return };
-        let (stamp, was_holding) = match std::mem::replace(&mut l.claim, Claim::Free) {
-            Claim::Working { stamp } => (stamp, false),
-            Claim::Holding { stamp } => (stamp, true),
-            other => {
-                l.claim = other;
-                return;
-            }
+        let Some((stamp, was_holding)) = l.end_claim() else {
+            return;
         };
         l.reaching = false;
         if was_holding {
@@ -421,13 +431,8 @@ impl Node<'_> {
     fn finished(&mut self, outcome: Outcome) {
         let out = self.out;
         let Some(l) = self.leaf() else { return };
-        let (stamp, was_holding) = match std::mem::replace(&mut l.claim, Claim::Free) {
-            Claim::Working { stamp } => (stamp, false),
-            Claim::Holding { stamp } => (stamp, true),
-            other => {
-                l.claim = other;
-                return;
-            }
+        let Some((stamp, was_holding)) = l.end_claim() else {
+            return;
         };
         l.reaching = false;
         // A collision still being settled: the work ended first, so its answer is the end's.
