@@ -127,14 +127,14 @@ fn placed_by_grasp(file: &str, expected: &[(&str, &str)]) {
 
 #[test]
 fn scenario_1_the_pr2_places_the_cup_and_the_teapot_the_baxter_the_food() {
-    // As in the dissertation's grasp trial but for the sugar (the Baxter is free first and
-    // grasps it well too).
+    // As in the dissertation's grasp trial: "the cup, sugar, and tea were all allocated to the
+    // PR2, and the other objects were allocated to the Baxter".
     placed_by_grasp(
         SCENARIOS[0],
         &[
             ("cup", "pr2-1"),
             ("teapot", "pr2-1"),
-            ("sugar", "baxter-2"),
+            ("sugar", "pr2-1"),
             ("sandwich", "baxter-2"),
             ("orange", "baxter-2"),
             ("burger", "baxter-2"),

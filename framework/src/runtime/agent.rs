@@ -176,8 +176,25 @@ impl AgentCore {
     }
 
     fn tell(&self, node: NodeId, msg: NodeMsg) {
-        if let Some(Some(actor)) = self.nodes.get(node.0 as usize).map(|s| &s.actor) {
-            let _ = actor.cast(msg);
+        self.told(node, msg);
+    }
+
+    /// Tells `node` `msg`; whether it reached a mailbox.
+    fn told(&self, node: NodeId, msg: NodeMsg) -> bool {
+        match self.nodes.get(node.0 as usize).map(|s| &s.actor) {
+            Some(Some(actor)) => actor.cast(msg).is_ok(),
+            _ => false,
+        }
+    }
+
+    /// Tells `leaf` the arm's work on it is over (`msg`: finished, or to be retried). The leaf
+    /// wakes the arm once its new state is recorded, so the next leaf's `working` never comes
+    /// before this one's end; a leaf that is down (it hears the end again when respawned) does
+    /// not hold the arm up.
+    fn end_work(&mut self, leaf: NodeId, msg: NodeMsg) {
+        self.arm = Arm::Idle;
+        if !self.told(leaf, msg) {
+            self.decide();
         }
     }
 
@@ -419,14 +436,12 @@ impl Actor for AgentActor {
                     ctx.recorder
                         .record(&ctx.name, &ctx.plan.node(leaf).path, kind);
                 }
-                core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
-                core.ended = Some((leaf, outcome));
+                core.ended = Some((leaf, outcome.clone()));
                 core.held = false;
                 core.release = None;
                 core.task = None;
                 core.unreported_hold = None;
-                core.arm = Arm::Idle;
-                core.decide();
+                core.end_work(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome)));
             }
             AgentMsg::Step { leaf, step } => {
                 ctx.recorder.record(
@@ -911,13 +926,11 @@ fn settled(core: &mut AgentCore, cell: &AgentCell, ctx: &Arc<AgentContext>, leaf
     let_go(core, ctx, leaf);
     match outcome {
         Some(outcome) => {
-            core.tell(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome.clone())));
-            core.ended = Some((leaf, outcome));
+            core.ended = Some((leaf, outcome.clone()));
+            core.end_work(leaf, NodeMsg::Leaf(LeafMsg::Finished(outcome)));
         }
-        None => core.tell(leaf, NodeMsg::Leaf(LeafMsg::Retry)),
+        None => core.end_work(leaf, NodeMsg::Leaf(LeafMsg::Retry)),
     }
-    core.arm = Arm::Idle;
-    core.decide();
 }
 
 /// A failed actor that is not a node: the monitor or dialogue actor of fault recovery

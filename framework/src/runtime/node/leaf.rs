@@ -428,7 +428,16 @@ impl Node<'_> {
         }
     }
 
+    /// The agent's behaviour on this leaf ended. The agent decides its next leaf only when
+    /// woken from here, after this leaf's new state is recorded and reported: otherwise, with no
+    /// live peer to wait for, its next claim could be won (and its `working` recorded) before
+    /// this leaf's `done`, and the arm would seem to be at work on two leaves at once.
     fn finished(&mut self, outcome: Outcome) {
+        self.take_end(outcome);
+        self.out.wake();
+    }
+
+    fn take_end(&mut self, outcome: Outcome) {
         let out = self.out;
         let Some(l) = self.leaf() else { return };
         let Some((stamp, was_holding)) = l.end_claim() else {
@@ -462,11 +471,9 @@ impl Node<'_> {
                     let verdict = self.judge_claim(from, stamp.clone());
                     out.send(from, PeerMsg::ClaimReply { stamp, verdict });
                 }
-                // The leaf is free again: `update` tells the parent so, and then the agent must
-                // decide again: its own round, started as the behaviour ended, may have reached
-                // the parent before this status did and found nothing to take.
+                // The leaf is free again: `update` tells the parent so before `finished` wakes
+                // the agent to decide again.
                 self.update();
-                out.wake();
             }
         }
     }
@@ -474,20 +481,19 @@ impl Node<'_> {
     /// A dialogue settled the issue of the attempt under way with `robot_retry`: the leaf goes
     /// back to its state before activation, on every agent: this agent's claim ends (no
     /// failure counted) and its peers hear the claim released, so any capable agent may take
-    /// it again.
+    /// it again. The agent decides again when woken from here, as after [`Self::finished`].
     fn retry(&mut self) {
         let out = self.out;
-        let Some(l) = self.leaf() else { return };
-        let stamp = match std::mem::replace(&mut l.claim, Claim::Free) {
-            Claim::Working { stamp } => stamp,
-            other => {
-                l.claim = other;
-                return;
+        if let Some(l) = self.leaf() {
+            match std::mem::replace(&mut l.claim, Claim::Free) {
+                Claim::Working { stamp } => {
+                    l.retries += 1;
+                    out.broadcast(PeerMsg::Release(stamp));
+                    self.update();
+                }
+                other => l.claim = other,
             }
-        };
-        l.retries += 1;
-        out.broadcast(PeerMsg::Release(stamp));
-        self.update();
+        }
         out.wake();
     }
 
