@@ -449,6 +449,9 @@ impl Node<'_> {
         match outcome {
             Outcome::Done => {
                 l.done = true;
+                // Recorded here before the peers hear it: over processes each stamps its own
+                // record, and a peer's `done` must not come before the doer's.
+                self.update();
                 out.broadcast(PeerMsg::Done);
                 if let Some((from, stamp)) = contest {
                     out.send(
@@ -459,7 +462,6 @@ impl Node<'_> {
                         },
                     );
                 }
-                self.update();
             }
             Outcome::Failed(_) => {
                 l.failures += 1;

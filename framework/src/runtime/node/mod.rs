@@ -286,8 +286,10 @@ impl Node<'_> {
         if let RoleState::Goal(_) = self.core.role {
             self.goal_update();
         }
-        self.report();
+        // Recorded before it is reported: the parent's state that follows from it (and, over
+        // processes, a peer's) is stamped after it.
         self.show();
+        self.report();
     }
 
     fn status(&self) -> ChildStatus {
