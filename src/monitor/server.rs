@@ -3,14 +3,13 @@
 
 use super::hub::{Client, Hub, Progress};
 use anyhow::Context;
+use axum::body::{Body, Bytes};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
-use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{Html, IntoResponse};
 use axum::routing::get;
 use axum::Router;
-use futures_util::stream::{self, Stream};
-use std::collections::VecDeque;
+use futures_util::stream;
 use std::convert::Infallible;
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -142,47 +141,54 @@ fn first_line(headers: &HeaderMap) -> usize {
 /// the eye.
 const BATCH: Duration = Duration::from_millis(25);
 
+/// How long a stream stays silent before it sends a comment, so proxies and browsers keep an
+/// idle connection open (as axum's `KeepAlive` does).
+const KEEP_ALIVE: Duration = Duration::from_secs(15);
+
+/// The most lines written in one chunk: a client that connects to a long recorded run gets it
+/// in pieces of bounded size.
+const CHUNK_LINES: usize = 4096;
+
 /// One client's place in the stream.
 struct Cursor {
     hub: Arc<Hub>,
     rx: watch::Receiver<Progress>,
     /// The index of the next line to take from the hub.
     next: usize,
-    /// Lines taken from the hub, not yet sent.
-    batch: VecDeque<Arc<str>>,
     /// The `end` event has been sent.
     ended: bool,
     _client: Client,
 }
 
 impl Cursor {
-    /// The next event for this client, waiting for one; `None` at the end of the stream.
-    async fn next_event(&mut self) -> Option<Event> {
+    /// The next piece of the stream for this client, waiting for one: every line taken from the
+    /// hub since the last, as events written into one chunk (one write, not one per line, is
+    /// what keeps serving ten clients cheap); `None` at the end of the stream.
+    async fn next_chunk(&mut self) -> Option<Bytes> {
         loop {
             if self.ended {
                 return None;
             }
-            if let Some(line) = self.batch.pop_front() {
-                let id = self.next - self.batch.len();
-                return Some(Event::default().id(id.to_string()).data(&*line));
-            }
             let p = *self.rx.borrow_and_update();
-            let lines = self.hub.lines_from(self.next);
+            let mut lines = self.hub.lines_from(self.next);
+            lines.truncate(CHUNK_LINES);
             if !lines.is_empty() {
+                let first = self.next + 1;
                 self.next += lines.len();
-                self.batch.extend(lines);
-                continue;
+                return Some(sse_events(first, &lines));
             }
             if p.finished && p.lines <= self.next {
                 self.ended = true;
                 let data = format!("{{\"lines\":{}}}", self.next);
-                return Some(Event::default().event("end").data(data));
+                return Some(Bytes::from(format!("event: end\ndata: {data}\n\n")));
             }
             if p.lines > self.next {
                 continue;
             }
-            if self.rx.changed().await.is_err() {
-                return None;
+            match tokio::time::timeout(KEEP_ALIVE, self.rx.changed()).await {
+                Err(_) => return Some(Bytes::from_static(b":\n\n")),
+                Ok(Err(_)) => return None,
+                Ok(Ok(())) => {}
             }
             if !self.rx.borrow().finished {
                 tokio::time::sleep(BATCH).await;
@@ -191,24 +197,60 @@ impl Cursor {
     }
 }
 
+/// `lines` as Server-Sent Events numbered from `first`: `id: N`, then the line as `data:` (a
+/// line broken by a newline or carriage return, which a JSON line never is but a hand-edited
+/// trace might be, as one `data:` field per piece, as the standard has it).
+fn sse_events(first: usize, lines: &[Arc<str>]) -> Bytes {
+    let mut out = String::with_capacity(lines.iter().map(|l| l.len() + 24).sum());
+    for (i, line) in lines.iter().enumerate() {
+        out.push_str("id: ");
+        out.push_str(&(first + i).to_string());
+        out.push('\n');
+        for piece in line.split(['\n', '\r']) {
+            out.push_str("data: ");
+            out.push_str(piece);
+            out.push('\n');
+        }
+        out.push('\n');
+    }
+    Bytes::from(out)
+}
+
 /// Every line as one event (`id:` its number from 1, `data:` the JSON line), then, once the
 /// run is over, one `end` event (its data `{"lines": N}`, so the page knows not to reconnect)
 /// and the end of the stream. Only the run's lines are unnamed (`message`) events.
-async fn events(
-    State(hub): State<Arc<Hub>>,
-    headers: HeaderMap,
-) -> Sse<impl Stream<Item = Result<Event, Infallible>>> {
+async fn events(State(hub): State<Arc<Hub>>, headers: HeaderMap) -> impl IntoResponse {
     let cursor = Cursor {
         next: first_line(&headers),
         rx: hub.watch(),
-        batch: VecDeque::new(),
         ended: false,
         _client: hub.client(),
         hub,
     };
     let stream = stream::unfold(cursor, |mut c| async move {
-        let ev = c.next_event().await?;
-        Some((Ok(ev), c))
+        let chunk = c.next_chunk().await?;
+        Some((Ok::<_, Infallible>(chunk), c))
     });
-    Sse::new(stream).keep_alive(KeepAlive::default())
+    (
+        [
+            (header::CONTENT_TYPE, "text/event-stream"),
+            (header::CACHE_CONTROL, "no-cache"),
+        ],
+        Body::from_stream(stream),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_become_numbered_events_and_a_broken_line_several_data_fields() {
+        let lines: Vec<Arc<str>> = vec!["{\"a\":1}".into(), "x\ny".into()];
+        let text = sse_events(7, &lines);
+        assert_eq!(
+            &text[..],
+            b"id: 7\ndata: {\"a\":1}\n\nid: 8\ndata: x\ndata: y\n\n"
+        );
+    }
 }

@@ -18,6 +18,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant, SystemTime};
 
+/// How long agents may take to exit by themselves after the world process ended on its own
+/// (it ends once it has seen every agent done or gone) before the launcher stops them.
+const WORLD_GRACE: Duration = Duration::from_secs(3);
+
 /// How far ahead of the agents' start the run's time 0 is set: time for each process to
 /// start, connect and find its peers.
 pub const START_ALLOWANCE: Duration = Duration::from_millis(1500);
@@ -270,6 +274,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         }
         lines.extend(out);
     };
+    let mut world_ended_at: Option<Instant> = None;
     loop {
         match rx.recv_timeout(Duration::from_millis(20)) {
             Ok(line) => merger.push(line, Instant::now()),
@@ -333,7 +338,17 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
         if agents.iter().all(|a| a.exited.is_some()) && !pending_kills {
             break;
         }
-        if world.exited.is_some() && agents.iter().any(|a| a.exited.is_none()) {
+        let world_ended = match (world.exited, world_ended_at) {
+            (None, _) => false,
+            (Some(_), None) => {
+                world_ended_at = Some(Instant::now());
+                false
+            }
+            // The world ends by itself once every agent it saw is done or gone, which it can
+            // see before the last agents have exited: they get a moment to do so.
+            (Some(status), Some(at)) => !status.success() || at.elapsed() > WORLD_GRACE,
+        };
+        if world_ended && agents.iter().any(|a| a.exited.is_none()) {
             // Without the world nobody can act: stop the team.
             eprintln!("grove: the world process ended; stopping the team");
             for a in &mut agents {
