@@ -16,11 +16,7 @@ impl Actor for Bare {
     type State = ();
     type Arguments = ();
 
-    async fn pre_start(
-        &self,
-        _myself: ActorRef<u64>,
-        _args: (),
-    ) -> Result<(), ActorProcessingErr> {
+    async fn pre_start(&self, _myself: ActorRef<u64>, _args: ()) -> Result<(), ActorProcessingErr> {
         Ok(())
     }
 

@@ -14,7 +14,7 @@
 //! | --- | --- |
 //! | `grove/T/agent/TO/from/FROM/node/N` | a data frame from agent `FROM` to agent `TO`, for node `N` (its preorder index) |
 //! | `grove/T/agent/TO/from/FROM/ack` | an acknowledgement from `FROM` to `TO` |
-//! | `grove/T/alive/NAME` | liveliness token: agent `NAME` is alive |
+//! | `grove/T/alive/NAME/I` | liveliness token: agent `NAME` is alive, in its process incarnation `I` |
 //! | `grove/T/done/NAME` | liveliness token: agent `NAME` saw the whole task done |
 //! | `grove/T/world/...` | the simulated world's service (the `grove` program's `processes` module) |
 //!
@@ -131,9 +131,25 @@ impl Keys {
         format!("{}/agent/{to}/from/**", self.root)
     }
 
-    /// Agent `name`'s liveliness token.
-    pub fn alive(&self, name: &str) -> String {
-        format!("{}/alive/{name}", self.root)
+    /// The liveliness token of incarnation `incarnation` of agent `name` (one per process: a
+    /// restarted agent's new token is told apart from its dead process's, whatever order the
+    /// network brings the news in).
+    pub fn alive(&self, name: &str, incarnation: &str) -> String {
+        format!("{}/alive/{name}/{incarnation}", self.root)
+    }
+
+    /// Every agent's liveliness tokens (`alive/NAME/INCARNATION`).
+    pub fn alive_all(&self) -> String {
+        format!("{}/alive/*/*", self.root)
+    }
+
+    /// Reads a liveliness token's key: the agent's name and its incarnation.
+    pub fn parse_alive<'k>(&self, key: &'k str) -> Option<(&'k str, &'k str)> {
+        let rest = key
+            .strip_prefix(self.root.as_str())?
+            .strip_prefix("/alive/")?;
+        let (name, incarnation) = rest.split_once('/')?;
+        (!incarnation.contains('/')).then_some((name, incarnation))
     }
 
     /// Agent `name`'s token once it saw the task done.
@@ -161,7 +177,7 @@ impl Keys {
         Some((from, Some(node)))
     }
 
-    /// The last chunk of a liveliness key (the agent's name) under `prefix` (`alive`, `done`).
+    /// The last chunk of a liveliness key (the agent's name) under `prefix` (`done`).
     pub fn parse_token<'k>(&self, prefix: &str, key: &'k str) -> Option<&'k str> {
         key.strip_prefix(self.root.as_str())?
             .strip_prefix('/')?
@@ -275,8 +291,13 @@ mod tests {
             None
         );
         assert_eq!(keys.parse_frame_key(&keys.world("state")), None);
-        assert_eq!(keys.parse_token("alive", &keys.alive("r1")), Some("r1"));
-        assert_eq!(keys.parse_token("alive", &keys.done("r1")), None);
+        assert_eq!(
+            keys.parse_alive(&keys.alive("r1", "7f")),
+            Some(("r1", "7f"))
+        );
+        assert_eq!(keys.parse_alive(&keys.done("r1")), None);
+        assert_eq!(keys.parse_token("done", &keys.done("r1")), Some("r1"));
+        assert_eq!(keys.parse_token("done", &keys.alive("r1", "7f")), None);
     }
 
     #[test]

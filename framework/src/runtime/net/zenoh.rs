@@ -4,7 +4,7 @@ use super::{Keys, NetError, Roster};
 use crate::runtime::codec::{decode_frame, encode_frame};
 use crate::runtime::protocol::AgentIx;
 use crate::runtime::transport::{Frame, Inbox, PeerTransport};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
@@ -30,6 +30,51 @@ struct Local {
     done_token: Option<LivelinessToken>,
     subscribers: Vec<Subscriber<()>>,
     presence: Presence,
+    incarnations: Incarnations,
+}
+
+/// The live liveliness tokens of each agent: one per process incarnation. Two at once mean the
+/// agent's process was restarted and its dead one's token is not gone yet.
+#[derive(Debug, Default)]
+struct Incarnations(BTreeMap<String, BTreeSet<String>>);
+
+/// What a liveliness token's news changes for an agent.
+#[derive(Debug, PartialEq, Eq)]
+enum TokenNews {
+    /// Nothing: the token was known, or another of the agent's tokens lingers.
+    Nothing,
+    /// The agent is alive (its first token) or gone (its last token lost).
+    Alive(bool),
+    /// A new process of an agent still alive: its peers start afresh with it.
+    Restarted,
+}
+
+impl Incarnations {
+    fn heard(&mut self, name: &str, incarnation: &str, put: bool) -> TokenNews {
+        let tokens = self.0.entry(name.to_string()).or_default();
+        let was_alive = !tokens.is_empty();
+        let known = if put {
+            !tokens.insert(incarnation.to_string())
+        } else {
+            !tokens.remove(incarnation)
+        };
+        match (known, put, was_alive, tokens.is_empty()) {
+            (true, ..) => TokenNews::Nothing,
+            (false, true, true, _) => TokenNews::Restarted,
+            (false, true, false, _) => TokenNews::Alive(true),
+            (false, false, _, true) => TokenNews::Alive(false),
+            (false, false, _, false) => TokenNews::Nothing,
+        }
+    }
+}
+
+/// This process's incarnation: its start time and process id, so that a restarted agent's
+/// token differs from the one its dead process held.
+fn incarnation() -> String {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    format!("{nanos:x}-{:x}", std::process::id())
 }
 
 /// Carries one process's agent's frames to its peers over zenoh, and says who is alive by
@@ -97,13 +142,17 @@ impl ZenohTransport {
                     .map_err(|e| NetError::Zenoh(e.to_string()))?,
             );
         }
-        for which in ["alive", "done"] {
+        for which_done in [false, true] {
             let weak = Arc::downgrade(&t);
-            let which_done = which == "done";
+            let keys = if which_done {
+                format!("{}/done/*", t.keys.root())
+            } else {
+                t.keys.alive_all()
+            };
             subscribers.push(
                 t.session
                     .liveliness()
-                    .declare_subscriber(format!("{}/{which}/*", t.keys.root()))
+                    .declare_subscriber(keys)
                     .history(true)
                     .callback(move |s| {
                         if let Some(t) = weak.upgrade() {
@@ -118,7 +167,7 @@ impl ZenohTransport {
             Some(me) => Some(
                 t.session
                     .liveliness()
-                    .declare_token(t.keys.alive(t.name(me)))
+                    .declare_token(t.keys.alive(t.name(me), &incarnation()))
                     .await
                     .map_err(|e| NetError::Zenoh(e.to_string()))?,
             ),
@@ -240,8 +289,16 @@ impl ZenohTransport {
     fn on_token(&self, sample: &Sample, done: bool) {
         let key = sample.key_expr().as_str();
         let which = if done { "done" } else { "alive" };
-        let Some(name) = self.keys.parse_token(which, key) else {
-            return;
+        let (name, incarnation) = if done {
+            match self.keys.parse_token("done", key) {
+                Some(name) => (name, ""),
+                None => return,
+            }
+        } else {
+            match self.keys.parse_alive(key) {
+                Some(token) => token,
+                None => return,
+            }
         };
         let Some(ix) = self.roster.index(name) else {
             tracing::warn!(
@@ -252,6 +309,24 @@ impl ZenohTransport {
         };
         let put = sample.kind() == SampleKind::Put;
         let mut local = self.lock();
+        if !done {
+            // Per incarnation: the agent is alive while any of its processes' tokens is. A
+            // second token is a restarted process whose dead one's loss is not heard yet: its
+            // peers must start afresh with it (as after a loss and a return), or their links
+            // would go on from where the dead process was.
+            match local.incarnations.heard(name, incarnation, put) {
+                TokenNews::Nothing => return,
+                TokenNews::Alive(_) => {}
+                TokenNews::Restarted => {
+                    tracing::info!(agent = name, "team presence: a new process of a live agent");
+                    if let Some(inbox) = &local.inbox {
+                        inbox.peer(AgentIx(ix as u16), false);
+                        inbox.peer(AgentIx(ix as u16), true);
+                    }
+                    return;
+                }
+            }
+        }
         let set = if done {
             &mut local.presence.done
         } else {
@@ -337,5 +412,37 @@ impl PeerTransport for ZenohTransport {
             local.token = None;
             local.inbox = None;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Incarnations, TokenNews};
+
+    #[test]
+    fn a_restarted_process_is_news_whatever_order_its_tokens_come_in() {
+        let mut i = Incarnations::default();
+        assert_eq!(i.heard("r2", "a", true), TokenNews::Alive(true));
+        assert_eq!(
+            i.heard("r2", "a", true),
+            TokenNews::Nothing,
+            "repeated news"
+        );
+        // The new process's token before the dead one's loss: a restart, then nothing.
+        assert_eq!(i.heard("r2", "b", true), TokenNews::Restarted);
+        assert_eq!(i.heard("r2", "a", false), TokenNews::Nothing);
+        // The loss first, then the new token: gone, then alive.
+        assert_eq!(i.heard("r2", "b", false), TokenNews::Alive(false));
+        assert_eq!(i.heard("r2", "c", true), TokenNews::Alive(true));
+        assert_eq!(
+            i.heard("r2", "z", false),
+            TokenNews::Nothing,
+            "an unknown loss"
+        );
+        assert_eq!(
+            i.heard("r1", "a", true),
+            TokenNews::Alive(true),
+            "per agent"
+        );
     }
 }
