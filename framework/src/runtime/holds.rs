@@ -1,54 +1,108 @@
 //! Hold admission: which holds may be under way at once, so that the team never deadlocks with
-//! every free arm holding.
+//! every free arm holding, and independent WHILEs still hold at the same time when the team has
+//! the arms for them.
 //!
 //! # The problem
 //!
 //! A hold keeps an agent's arm busy until its WHILE's action is done, and the action needs
 //! another agent. In `(AND (WHILE (HOLD a) X) (WHILE (HOLD b) Y))` with two agents, if both
 //! start holding, nobody is left to do `X` or `Y`: a deadlock that no later decision can undo.
+//! With four agents both may hold: two arms are left for `X` and `Y`.
 //!
-//! # The policy: holds under way always form one chain of nested WHILEs
+//! # The policy: counted slots, each holding one chain of nested WHILEs
 //!
-//! Two holds *conflict* unless one's WHILE lies inside the other's action subtree. The team
-//! never has two conflicting holds under way (claimed, being picked up, or holding) at once:
+//! Let `D` be how deeply the tree's WHILEs nest (1 when no WHILE holds another in its action)
+//! and `n` the agents this agent knows to be living (itself included). The team has
+//! `S = max(1, ⌊n / (D + 1)⌋)` *slots*: each can carry one chain of nested WHILEs to the end,
+//! `D` holders and one arm to work. Every outermost WHILE (one in no other WHILE's action) has
+//! a colour, its index among the outermost WHILEs in preorder; a nested hold takes the colour
+//! of its outermost WHILE, and a hold's slot is its colour modulo `S`.
+//!
+//! Two holds are *independent* when neither's WHILE lies in the other's action. Two
+//! independent holds *conflict*, and are never under way (claimed, being picked up, or
+//! holding) at the same time, when
+//!
+//! - they are in the same slot (with one slot, every independent pair: holds take turns); or
+//! - either is *narrow*: some leaf of its action can be done by no more than `S·D` of the
+//!   team's agents, counting every absent agent as unable (so all of them could be holding
+//!   elsewhere). A narrow hold runs alone, under the old rule below.
+//!
+//! Nested holds never conflict. Admission is the leaf claim protocol applied to conflicting
+//! holds, so the rule is *pairwise* and two agents deciding at once cannot both break it:
 //!
 //! - an agent does not bid for a hold while it knows a conflicting hold is under way (by a
-//!   claim it acknowledged, or a peer's `Holding`), and is woken when that changes;
+//!   claim it acknowledged, a peer's `Holding`, or its own claim), and is woken when that
+//!   changes;
 //! - a claim for a hold is judged by every peer against the peer's own conflicting claim or
 //!   hold: a peer answers `Busy` if it carries a conflicting hold out, or claimed one with an
-//!   earlier stamp. This is the leaf claim protocol (earliest stamp wins) applied to the set of
-//!   mutually conflicting holds, so two conflicting claims can never both win.
+//!   earlier stamp. Of two conflicting claims the earlier wins, as claims on one leaf do, so
+//!   two conflicting claims never both win and never both lose for it.
 //!
-//! So the holds under way are the holds of WHILEs nested one inside the other's action: at most
-//! as many as the deepest nesting of WHILEs in the tree. `Team::check` refuses a team with no
-//! more agents than that depth, so at least one agent is always left free, and the innermost
-//! held WHILE's action (active, since its hold is held) always has an agent to work on it:
-//! every hold is eventually released. Independent WHILEs take turns; nested ones run together.
-//! The price is parallelism: two independent WHILEs never hold at the same time, even with
-//! agents to spare.
+//! Each agent judges with its own `n`, so after a death two agents may disagree on `S` for a
+//! moment; a pair is then treated as conflicting if the agent on either hold thinks so (every
+//! living peer judges every claim), which is the stricter view.
 //!
-//! # Who may hold: never the agent the action needs
+//! # Why it cannot deadlock
 //!
-//! A free agent is no use to an action it cannot do. Before the start the team notes, for each
-//! leaf of each hold's action, which agents are able to do it ([`HoldPlan::needs`], from their
-//! potentials then). An agent does not take a hold while some unfinished leaf of its action
-//! could then be done only by agents that would all be holding: itself and the holders of the
-//! enclosing holds. `Team::check` refuses a WHILE whose every able holder is, alone, needed by
-//! its action. What this cannot foresee is the world changing mid-action (a knocked object
-//! rolling out of every free agent's reach): the action then waits for a holder, and the hold
-//! cannot be dropped without breaking the WHILE.
+//! *Bounded holders.* The holds under way in one slot are pairwise non-conflicting, so pairwise
+//! nested: a chain, at most `D` long. So at most `S·D ≤ n − S` agents hold at once, and at
+//! least `S ≥ 1` living agents are free.
+//!
+//! *Something can always move.* Take a held hold `w` with no hold under way in its action
+//! (one exists: the holds under way are finite). Its action is active and not done, so it has
+//! an available leaf `L`.
+//!
+//! - If `L` is a plain leaf and `w` is not narrow, more than `S·D` living agents can do `L`,
+//!   so at least one of them is not holding: it is free, or busy with a leaf that ends, and
+//!   then can take `L`.
+//! - If `L` is the hold `h` of a WHILE nested in `w`'s action, `h` conflicts with no hold `y`
+//!   under way. `y` encloses `w` (then it encloses `h`: nested), or is independent of `w`.
+//!   Then `y` is not in `h`'s slot, which is `w`'s (same outermost WHILE `t`): it would
+//!   conflict with `w`, under way with it. So `y` is not in `t`'s action either (everything
+//!   there has `t`'s colour) and is independent of `t`. `y` is not narrow (it would conflict
+//!   with `w`), nor is `h`: narrowness passes outwards (`t`'s action holds `h`'s), so `t`
+//!   would be narrow and conflict with `y`.
+//! - If `w` is narrow, so is `t`, and every hold under way is nested with `t` (any other
+//!   conflicts with it) and has `t`'s colour: pairwise nested, one chain, the case below.
+//!
+//! Every step takes a leaf or a hold, and a tree has finitely many, so holds end.
+//!
+//! # One chain: who may hold, never the agent the action needs
+//!
+//! With one slot (or a narrow hold) the holds under way form one chain of nested WHILEs, at most
+//! `D` long. `Team::check` refuses a team with no more agents than `D`, so at least one agent is
+//! always left free, and the innermost held WHILE's action (active, since its hold is held)
+//! always has an agent to work on it, if an able one is free. For that: before the start the
+//! team notes, for each leaf of each hold's action, which agents are able to do it
+//! ([`HoldPlan::needs`], from their potentials then). An agent does not take a hold while some
+//! unfinished leaf of its action could then be done only by agents that would all be holding:
+//! itself and the holders of the enclosing holds. `Team::check` refuses a WHILE whose every
+//! able holder is, alone, needed by its action. What this cannot foresee is the world changing
+//! mid-action (a knocked object rolling out of every free agent's reach): the action then waits
+//! for a holder, and the hold cannot be dropped without breaking the WHILE.
+//!
+//! # Deaths
+//!
+//! Counting costs fault tolerance: the `S` spare arms are counted among the living when a hold
+//! starts. If free agents die while several holds are under way, the holders may be left with
+//! nobody to act (with four agents and two independent WHILEs holding, both free ones must
+//! die). The one-chain rule survives any death that leaves one free agent; this one survives
+//! `S − 1` deaths of free agents in the worst case, and `n` falling below `2(D + 1)` brings back
+//! the one-chain rule for every hold started after the news.
 //!
 //! Why not the alternatives: a hold that times out and backs off would put an object down
 //! half-way through its action, which is exactly what WHILE forbids, and two backing-off
-//! holders can livelock; a team-wide count of free arms needs the same agreement as this, but
-//! still deadlocks on nested WHILEs (two independent chains each holding their outer object).
+//! holders can livelock; a plain team-wide count of free arms (admit while one arm stays free)
+//! deadlocks on nested WHILEs (two independent chains each holding their outer object, the
+//! last free arm unable to take either inner hold), and is not pairwise: three claims may each
+//! fit with any other one but not all together.
 
 use super::behaviour::BehaviourBook;
 use super::protocol::{AgentIx, Stamp};
 use super::rules::RuleBook;
 use crate::task::{Node, NodeId, Path, Tree};
 use std::collections::{BTreeSet, HashMap, HashSet};
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 /// The index of the child that `node`'s rule keeps holding (a WHILE's first HOLD child), if
 /// `node` is a goal whose rule keeps holds.
@@ -99,12 +153,38 @@ pub(crate) type Needs = HashMap<NodeId, Vec<(NodeId, BTreeSet<AgentIx>)>>;
 /// How the holds of one tree relate, the same for every agent.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct HoldPlan {
-    /// Each hold's conflicting holds.
-    pub conflicts: HashMap<NodeId, Vec<NodeId>>,
+    /// Each hold's independent holds (neither's WHILE in the other's action): those it may
+    /// conflict with.
+    pub independent: HashMap<NodeId, Vec<NodeId>>,
     /// Each hold's enclosing holds: those whose action holds its WHILE.
     pub enclosing: HashMap<NodeId, Vec<NodeId>>,
+    /// Each hold's colour: its outermost WHILE's index among the tree's outermost WHILEs, in
+    /// preorder (its slot is the colour modulo the number of slots).
+    pub colour: HashMap<NodeId, usize>,
+    /// How deeply WHILEs nest: the longest chain of holds, each in the previous one's action.
+    pub depth: usize,
     /// What each hold's action needs.
     pub needs: Needs,
+    /// Each hold's fewest able agents over the leaves of its action, from `needs` (worked out
+    /// on first use, once `needs` is filled in).
+    width: OnceLock<HashMap<NodeId, usize>>,
+}
+
+impl HoldPlan {
+    /// The fewest agents able to do any one leaf of `hold`'s action; unbounded when the plan
+    /// knows nothing of what the action needs.
+    fn width(&self, hold: NodeId) -> usize {
+        let widths = self.width.get_or_init(|| {
+            self.needs
+                .iter()
+                .map(|(h, needs)| {
+                    let w = needs.iter().map(|(_, able)| able.len()).min();
+                    (*h, w.unwrap_or(usize::MAX))
+                })
+                .collect()
+        });
+        widths.get(&hold).copied().unwrap_or(usize::MAX)
+    }
 }
 
 /// One agent's book of holds: which holds conflict, and who is on each.
@@ -126,10 +206,10 @@ struct BookState {
 }
 
 /// The hold leaves of `tree` that their WHILE keeps holding (`is_hold` says which leaf is a
-/// WHILE's hold), each with the holds it conflicts with and the holds that enclose it; `needs`
-/// left empty.
+/// WHILE's hold), each with its independent holds, the holds that enclose it and its colour;
+/// `needs` left empty.
 pub(crate) fn plan(tree: &Tree, is_hold: impl Fn(&Path, &Node) -> bool) -> HoldPlan {
-    // Each hold: its id, and the paths of its WHILE's action children.
+    // Each hold: its id, and the paths of its WHILE's action children (preorder).
     let nodes = tree.nodes();
     let mut holds: Vec<(NodeId, Path, Vec<Path>)> = Vec::new();
     for (id, (path, node)) in nodes.iter().enumerate() {
@@ -147,19 +227,34 @@ pub(crate) fn plan(tree: &Tree, is_hold: impl Fn(&Path, &Node) -> bool) -> HoldP
     }
     let inside = |w: &Path, actions: &[Path]| actions.iter().any(|a| w.0.starts_with(&a.0));
     let mut out = HoldPlan::default();
+    let mut outermost: HashMap<NodeId, usize> = HashMap::new();
     for (id, w, actions) in &holds {
         let others = holds
             .iter()
             .filter(|(o, ow, oa)| o != id && !inside(ow, actions) && !inside(w, oa))
             .map(|(o, _, _)| *o)
             .collect();
-        out.conflicts.insert(*id, others);
-        let outer = holds
+        out.independent.insert(*id, others);
+        let outer: Vec<NodeId> = holds
             .iter()
             .filter(|(o, _, oa)| o != id && inside(w, oa))
             .map(|(o, _, _)| *o)
             .collect();
+        out.depth = out.depth.max(outer.len() + 1);
+        if outer.is_empty() {
+            let n = outermost.len();
+            outermost.insert(*id, n);
+        }
         out.enclosing.insert(*id, outer);
+    }
+    // An enclosing hold comes before the holds in its action (preorder): colour them all.
+    for (id, _, _) in &holds {
+        let top = out.enclosing[id]
+            .iter()
+            .find(|o| out.enclosing[o].is_empty())
+            .unwrap_or(id);
+        let colour = outermost.get(top).copied().unwrap_or(0);
+        out.colour.insert(*id, colour);
     }
     out
 }
@@ -202,7 +297,7 @@ impl HoldBook {
         if present {
             st.absent.remove(&agent)
         } else {
-            agent != self.me && st.absent.insert(agent)
+            agent != self.me && self.others.contains(&agent) && st.absent.insert(agent)
         }
     }
 
@@ -212,13 +307,50 @@ impl HoldBook {
 
     /// Whether `leaf` is a hold that admission governs.
     pub fn governs(&self, leaf: NodeId) -> bool {
-        self.plan.conflicts.contains_key(&leaf)
+        self.plan.independent.contains_key(&leaf)
     }
 
     /// Records that `leaf` is done: no hold waits on the agents able to do it any more.
     /// Returns true when that is news to a tree with holds (a hold may be free now).
     pub fn leaf_done(&self, leaf: NodeId) -> bool {
         !self.plan.needs.is_empty() && self.state().done.insert(leaf)
+    }
+
+    /// How many slots the team has, as this agent knows it: one per `D + 1` living agents,
+    /// and at least one.
+    fn slots(&self, st: &BookState) -> usize {
+        let living = (self.others.len() + 1).saturating_sub(st.absent.len());
+        (living / (self.plan.depth + 1)).max(1)
+    }
+
+    /// Whether the independent holds `a` and `b` conflict with `slots` slots: the same slot,
+    /// or either narrow (some leaf of its action has no more living able agents than could
+    /// all be holding).
+    fn conflict(&self, st: &BookState, slots: usize, a: NodeId, b: NodeId) -> bool {
+        if slots <= 1 {
+            return true;
+        }
+        let slot = |h: NodeId| self.plan.colour.get(&h).copied().unwrap_or(0) % slots;
+        let narrow = |h: NodeId| {
+            self.plan.width(h).saturating_sub(st.absent.len()) <= slots * self.plan.depth
+        };
+        slot(a) == slot(b) || narrow(a) || narrow(b)
+    }
+
+    /// The holds that conflict with `hold` now, as this agent counts the team.
+    fn conflicting<'a>(
+        &'a self,
+        st: &'a BookState,
+        hold: NodeId,
+    ) -> Option<impl Iterator<Item = NodeId> + 'a> {
+        let slots = self.slots(st);
+        let independent = self.plan.independent.get(&hold)?;
+        Some(
+            independent
+                .iter()
+                .copied()
+                .filter(move |&o| self.conflict(st, slots, hold, o)),
+        )
     }
 
     /// Whether this agent must not take `hold` now, as far as it knows:
@@ -228,12 +360,12 @@ impl HoldBook {
     ///   be holding: this one, and the holders of the holds that enclose it (it would wait for
     ///   itself, or for them).
     pub fn blocked(&self, hold: NodeId) -> bool {
-        let Some(others) = self.plan.conflicts.get(&hold) else {
+        let st = self.state();
+        let Some(mut conflicting) = self.conflicting(&st, hold) else {
             return false;
         };
-        let st = self.state();
-        let busy_with = |o: &NodeId| st.entries.get(o).is_some_and(|e| !e.agents.is_empty());
-        if others.iter().any(busy_with) {
+        let busy_with = |o: NodeId| st.entries.get(&o).is_some_and(|e| !e.agents.is_empty());
+        if conflicting.any(busy_with) {
             return true;
         }
         // Absent agents can no more work on the action than holders can.
@@ -254,13 +386,13 @@ impl HoldBook {
     /// Whether this agent's own claim on a hold conflicting with `hold` beats a peer's claim
     /// stamped `stamp` (it is earlier, or already being carried out).
     pub fn beats(&self, hold: NodeId, stamp: &Stamp) -> bool {
-        let Some(others) = self.plan.conflicts.get(&hold) else {
+        let st = self.state();
+        let Some(mut conflicting) = self.conflicting(&st, hold) else {
             return false;
         };
-        let st = self.state();
-        others.iter().any(|o| {
+        conflicting.any(|o| {
             st.entries
-                .get(o)
+                .get(&o)
                 .is_some_and(|e| e.working || e.mine.as_ref().is_some_and(|m| m < stamp))
         })
     }
@@ -319,7 +451,7 @@ mod tests {
         let (tree, p) = holds_of(
             "(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (WHILE (HOLD c) (PLACE y))))",
         );
-        let c = &p.conflicts;
+        let c = &p.independent;
         let (a, b, cc) = (
             id(&tree, &[0, 0]),
             id(&tree, &[1, 0]),
@@ -330,6 +462,124 @@ mod tests {
         assert_eq!(c[&cc], vec![a]);
         assert_eq!(p.enclosing[&cc], vec![b]);
         assert!(p.enclosing[&a].is_empty() && p.enclosing[&b].is_empty());
+        assert_eq!(p.depth, 2);
+        // The nested hold takes its outermost WHILE's colour.
+        assert_eq!((p.colour[&a], p.colour[&b], p.colour[&cc]), (0, 1, 1));
+    }
+
+    fn team(n: u16) -> Vec<AgentIx> {
+        (0..n).map(AgentIx).collect()
+    }
+
+    fn claimed_by(agent: u16, stamp: Option<Stamp>) -> HoldEntry {
+        HoldEntry {
+            agents: [AgentIx(agent)].into(),
+            working: false,
+            mine: stamp,
+        }
+    }
+
+    #[test]
+    fn independent_holds_run_together_when_every_slot_has_its_arms() {
+        let text = "(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)) \
+                    (WHILE (HOLD c) (PLACE z)))";
+        let (tree, p) = holds_of(text);
+        let (a, b, c) = (id(&tree, &[0, 0]), id(&tree, &[1, 0]), id(&tree, &[2, 0]));
+        let p = std::sync::Arc::new(p);
+        // Four agents: two slots (a and c share one), each a holder and an arm to work.
+        let book = HoldBook::new(AgentIx(0), p.clone(), team(4));
+        book.set_live(&team(4));
+        book.sync(a, claimed_by(1, None));
+        assert!(!book.blocked(b), "b has a slot of its own");
+        assert!(book.blocked(c), "c shares a's slot");
+        // Three agents: one slot, the holds take turns.
+        let book3 = HoldBook::new(AgentIx(0), p.clone(), team(3));
+        book3.set_live(&team(3));
+        book3.sync(a, claimed_by(1, None));
+        assert!(book3.blocked(b) && book3.blocked(c));
+        // Six agents: three slots, all three together.
+        let book6 = HoldBook::new(AgentIx(0), p, team(6));
+        book6.set_live(&team(6));
+        book6.sync(a, claimed_by(1, None));
+        book6.sync(b, claimed_by(2, None));
+        assert!(!book6.blocked(c));
+        // Two die: four left, two slots; c shares a's again.
+        assert!(book6.set_present(AgentIx(4), false) && book6.set_present(AgentIx(5), false));
+        assert!(book6.blocked(c));
+    }
+
+    #[test]
+    fn a_claim_beats_only_holds_of_its_own_slot() {
+        let text = "(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)) \
+                    (WHILE (HOLD c) (PLACE z)))";
+        let (tree, p) = holds_of(text);
+        let (a, b, c) = (id(&tree, &[0, 0]), id(&tree, &[1, 0]), id(&tree, &[2, 0]));
+        let book = HoldBook::new(AgentIx(0), std::sync::Arc::new(p), team(4));
+        book.set_live(&team(4));
+        let stamp = |nanos| Stamp {
+            nanos,
+            agent: "r".into(),
+        };
+        book.sync(a, claimed_by(0, Some(stamp(5))));
+        assert!(book.beats(c, &stamp(6)), "same slot, later claim: refused");
+        assert!(
+            !book.beats(c, &stamp(4)),
+            "same slot, earlier claim: granted"
+        );
+        assert!(!book.beats(b, &stamp(6)), "another slot: granted");
+    }
+
+    #[test]
+    fn nested_holds_share_their_outer_slot_and_slots_count_the_depth() {
+        let text = "(AND (WHILE (HOLD a) (AND (WHILE (HOLD a1) (PLACE x)) \
+                    (WHILE (HOLD a2) (PLACE w)))) (WHILE (HOLD b) (WHILE (HOLD b1) (PLACE y))))";
+        let (tree, p) = holds_of(text);
+        let (a, a1, a2) = (
+            id(&tree, &[0, 0]),
+            id(&tree, &[0, 1, 0, 0]),
+            id(&tree, &[0, 1, 1, 0]),
+        );
+        let (b, b1) = (id(&tree, &[1, 0]), id(&tree, &[1, 1, 0]));
+        let p = std::sync::Arc::new(p);
+        // Depth 2: five agents are one slot (b waits for a's chain), six are two.
+        let book5 = HoldBook::new(AgentIx(0), p.clone(), team(5));
+        book5.set_live(&team(5));
+        book5.sync(a, claimed_by(1, None));
+        assert!(book5.blocked(b));
+        let book = HoldBook::new(AgentIx(0), p, team(6));
+        book.set_live(&team(6));
+        book.sync(a, claimed_by(1, None));
+        book.sync(b, claimed_by(2, None));
+        assert!(
+            !book.blocked(a1) && !book.blocked(b1),
+            "inner holds: never blocked"
+        );
+        book.sync(a1, claimed_by(3, None));
+        assert!(book.blocked(a2), "a1 and a2 share a's slot");
+        assert!(!book.blocked(b1));
+    }
+
+    #[test]
+    fn a_narrow_hold_runs_alone() {
+        let (tree, mut p) = holds_of("(AND (WHILE (HOLD a) (PLACE x)) (WHILE (HOLD b) (PLACE y)))");
+        let (a, b, x, y) = (
+            id(&tree, &[0, 0]),
+            id(&tree, &[1, 0]),
+            id(&tree, &[0, 1]),
+            id(&tree, &[1, 1]),
+        );
+        // Of four agents, all can place x, only 0 and 1 can place y: b is narrow (two able,
+        // and two slots of one holder each could hold them both).
+        p.needs.insert(a, vec![(x, team(4).into_iter().collect())]);
+        p.needs
+            .insert(b, vec![(y, [AgentIx(0), AgentIx(1)].into())]);
+        let book = HoldBook::new(AgentIx(3), std::sync::Arc::new(p), team(4));
+        book.set_live(&team(4));
+        book.sync(a, claimed_by(2, None));
+        assert!(book.blocked(b));
+        book.sync(a, HoldEntry::default());
+        book.sync(b, claimed_by(2, None));
+        assert!(book.blocked(a), "nor does anything start beside it");
     }
 
     #[test]
