@@ -245,9 +245,11 @@ impl Node<'_> {
         let Some(s) = g.status.get_mut(child) else {
             return;
         };
+        let mut was_fresh = false;
         if let Some(f) = g.tally.fresh.get_mut(child) {
             if *f {
                 *f = false;
+                was_fresh = true;
                 if let Some(m) = g.tally.marked.get_mut(child) {
                     if !*m {
                         *m = true;
@@ -257,6 +259,10 @@ impl Node<'_> {
             }
         }
         if *s == status {
+            // A child listed on a guess (fresh) whose first status is the default: relisted.
+            if was_fresh {
+                self.update();
+            }
             return;
         }
         // A child that became available may be what a decision round just missed (its status

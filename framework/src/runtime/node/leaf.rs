@@ -334,6 +334,11 @@ impl Node<'_> {
     fn start(&mut self, acq: u64) {
         let out = self.out;
         if !self.takeable() {
+            // The parent may have listed this leaf on a guess (activated with a default
+            // status, none heard since: a peer's claim acknowledged before the activation
+            // leaves the status as it was). Telling it again ends the guess, or the agent
+            // would choose this leaf again and again.
+            self.core.reported = None;
             out.tell_agent(AgentMsg::AcquireFailed { acq });
             return;
         }
