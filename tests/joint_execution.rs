@@ -2,8 +2,8 @@
 //! independent checker (`grove_framework::verify`), which knows nothing of the executor.
 //!
 //! Trees mix THEN, AND, OR and WHILE: a WHILE is `(HOLD oX)` and an action subtree, in either
-//! order, nested anywhere. WHILEs nested `d` deep need `d + 1` agents (holds under way form one
-//! chain of nested WHILEs, see the runtime's hold admission); a team too small is refused by
+//! order, nested anywhere. WHILEs nested `d` deep need `d + 1` agents (a chain of nested holds
+//! and one arm to work: the runtime's counted hold admission); a team too small is refused by
 //! `Team::check` before anything starts, which the test checks too, then runs the tree with
 //! enough agents. Independent WHILEs with few agents (the AND-of-two-WHILEs deadlock) are
 //! among the shapes generated.

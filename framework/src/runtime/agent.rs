@@ -488,6 +488,10 @@ impl Actor for AgentActor {
             AgentMsg::PeerJoined(peer) => {
                 ctx.holds.set_present(peer, true);
                 core.tell_all(|| NodeMsg::PeerJoined(peer));
+                // A larger team may admit a hold that was waiting (more slots): decide again.
+                if core.arm == Arm::Idle {
+                    core.decide();
+                }
             }
             AgentMsg::Sighting(sighting) => sighted(&mut core, &ctx, sighting),
             AgentMsg::Collision { leaf, with } => {

@@ -396,8 +396,9 @@ impl Team {
         Ok(needs)
     }
 
-    /// Holds under way form one chain of nested WHILEs (see the runtime's `holds` module), so
-    /// WHILEs nested `d` deep need `d` holders and one more agent to work.
+    /// Each slot of hold admission holds one chain of nested WHILEs and keeps one arm to work
+    /// (see the runtime's `holds` module), so WHILEs nested `d` deep need `d` holders and one
+    /// more agent.
     fn check_nesting(&self, root: &Node) -> Result<(), RunError> {
         let depth = while_depth(root, &|n: &Node| {
             kept_hold(n, &self.rules, &self.behaviours)
