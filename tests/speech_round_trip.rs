@@ -5,12 +5,15 @@
 //! recognizer is unsure of is asked back, never acted on: no wrong tree may come out sure.
 //!
 //! `GROVE_SPEECH_SENTENCES=N` sets how many sentences (default 100) and `GROVE_SPEECH_SEED=S`
-//! which (default 2026; the README also reports seed 7); the figure printed with
-//! `--nocapture` is the one in the README.
+//! which (default 2026; the README also reports seeds 7, 11 and 3), and
+//! `GROVE_SPEECH_RIVAL_MARGIN=M` the rival check's margin (each sentence's lead over its
+//! best rival is printed, so one run with `-2147483647` gives the trade-off of every margin);
+//! the figure printed with `--nocapture` is the one in the README.
 #![cfg(feature = "speech")]
 
 use grove_dialogue::speech::{
-    render, Audio, Heard, Listener, Listening, Model, Vocabulary, DEFAULT_THRESHOLD,
+    render, Audio, Heard, Listener, Listening, Model, Vocabulary, DEFAULT_RIVAL_MARGIN,
+    DEFAULT_THRESHOLD,
 };
 use grove_dialogue::{parse_instruction, NoTasks};
 
@@ -50,6 +53,15 @@ fn seed_wanted() -> u64 {
         .unwrap_or(DEFAULT_SEED)
 }
 
+/// The rival margin (`GROVE_SPEECH_RIVAL_MARGIN`, default the listener's): to measure the
+/// trade-off of other margins.
+fn rival_margin_wanted() -> i32 {
+    std::env::var("GROVE_SPEECH_RIVAL_MARGIN")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(DEFAULT_RIVAL_MARGIN)
+}
+
 fn sentences_wanted() -> usize {
     std::env::var("GROVE_SPEECH_SENTENCES")
         .ok()
@@ -74,7 +86,8 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         Listening::Instruction,
         DEFAULT_THRESHOLD,
     )
-    .expect("a recognizer");
+    .expect("a recognizer")
+    .with_rival_margin(rival_margin_wanted());
     let seed = seed_wanted();
     let mut choose = chooser(seed);
     let n = sentences_wanted();
@@ -96,6 +109,17 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
             listener.grammar(),
             DEFAULT_THRESHOLD,
         );
+        let same_tree =
+            parse_instruction(&hyp.text, &NoTasks).is_ok_and(|spoken| spoken.tree == typed.tree);
+        if let Some(lead) = hyp.rival_lead {
+            // Each sentence the two analyses agreed on, with its lead over its best rival:
+            // the trade-off of any margin can be read off one run.
+            eprintln!(
+                "rival lead {lead} ({}): `{sentence}` ({voice}, {speed}) heard `{}`",
+                if same_tree { "right" } else { "wrong" },
+                hyp.text
+            );
+        }
         match &heard {
             Heard::Sure(text) => match parse_instruction(text, &NoTasks) {
                 Ok(spoken) if spoken.tree == typed.tree => right += 1,
@@ -125,12 +149,12 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         eprintln!("wrong: {w}");
     }
     // The goal (>= 90% right, no wrong tree acted on) holds on the default seed's
-    // sentences (README, "Speech"); other seeds are guarded against getting worse than
-    // measured (seed 7: 85 right, 4 wrong of 100; seed 11: 90 right, 1 wrong).
-    let (least, most_wrong) = if seed == DEFAULT_SEED {
+    // sentences and on seeds 7 and 11 (README, "Speech"); other seeds are guarded against
+    // getting worse than measured (seed 3: 95 right, 1 wrong, an object heard as another).
+    let (least, most_wrong) = if [DEFAULT_SEED, 7, 11].contains(&seed) {
         (0.90, 0)
     } else {
-        (0.80, n.div_ceil(16))
+        (0.85, n.div_ceil(50))
     };
     assert!(accuracy >= least, "accuracy {accuracy:.3} below {least}");
     assert!(

@@ -162,6 +162,66 @@ impl SpokenGrammar {
             .contains(&words.len())
     }
 
+    /// The whole sentences of the grammar that differ from `words` in one phrase of `rule`
+    /// (`verb`) put in place of another phrase of it for which `close(said, other)` holds:
+    /// `hold the cup` gives `move the cup`, `put the cup`, … The rivals a recognizer could
+    /// have confused the sentence with, sorted, `words` itself not among them.
+    pub fn rivals(
+        &self,
+        words: &[&str],
+        rule: &str,
+        close: &dyn Fn(&[String], &[String]) -> bool,
+    ) -> Vec<String> {
+        let mut out = Vec::new();
+        let phrases = self.phrases_of(rule);
+        for start in 0..words.len() {
+            let from = &words[start..];
+            let starts =
+                |p: &&Vec<String>| p.len() <= from.len() && p.iter().zip(from).all(|(a, b)| a == b);
+            for said in phrases.iter().filter(starts) {
+                for other in phrases.iter().filter(|p| *p != said && close(said, p)) {
+                    let mut rival: Vec<&str> = words[..start].to_vec();
+                    rival.extend(other.iter().map(String::as_str));
+                    rival.extend_from_slice(&words[start + said.len()..]);
+                    if rival != words && self.accepts(&rival) {
+                        out.push(rival.join(" "));
+                    }
+                }
+            }
+        }
+        out.sort();
+        out.dedup();
+        out
+    }
+
+    /// The phrases of `rule`, a rule made of a choice of phrases (`verb`: `place`, `pick up`,
+    /// …), each as its words; empty for another rule, or one the grammar does not hold.
+    pub fn phrases(&self, rule: &str) -> Vec<Vec<String>> {
+        self.phrases_of(rule)
+    }
+
+    /// The phrases (each its words) a rule made of a choice of phrases offers; empty for
+    /// another rule, or one the grammar does not hold.
+    fn phrases_of(&self, rule: &str) -> Vec<Vec<String>> {
+        let Some(Expr::Alt(alternatives)) = self.rules.get(rule) else {
+            return Vec::new();
+        };
+        alternatives
+            .iter()
+            .filter_map(|e| match e {
+                Expr::Word(w) => Some(vec![w.clone()]),
+                Expr::Seq(parts) => parts
+                    .iter()
+                    .map(|p| match p {
+                        Expr::Word(w) => Some(w.clone()),
+                        _ => None,
+                    })
+                    .collect(),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Every word the grammar uses, sorted (each must be in the recognizer's dictionary).
     pub fn words(&self) -> Vec<String> {
         fn collect(e: &Expr, out: &mut Vec<String>) {
@@ -243,6 +303,19 @@ impl SpokenGrammar {
         out.dedup();
         out
     }
+}
+
+/// A JSGF grammar whose sentences are exactly `sentences` (each words separated by single
+/// spaces), its public rule `<utterance>`: to score a few sentences against one sound.
+pub fn sentences_jsgf(sentences: &[String]) -> String {
+    format!(
+        "#JSGF V1.0;\n\ngrammar rivals;\n\npublic <utterance> = {};\n",
+        sentences
+            .iter()
+            .map(|s| format!("( {s} )"))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    )
 }
 
 /// The rules of an instruction (see the module documentation).
@@ -367,6 +440,43 @@ mod tests {
         );
         assert!(!g.accepts(&s("place the cup on")));
         assert!(!g.accepts(&s("place it")), "no earlier step for `it`");
+    }
+
+    #[test]
+    fn rivals_swap_one_phrase_of_a_rule_and_stay_whole_sentences() {
+        let g = SpokenGrammar::new(&Vocabulary::default(), Listening::Instruction);
+        let words = ["hold", "the", "cup", "and", "move", "it"];
+        let any = |_: &[String], _: &[String]| true;
+        let rivals = g.rivals(&words, "verb", &any);
+        assert!(rivals.contains(&"move the cup and move it".to_string()));
+        assert!(rivals.contains(&"hold the cup and put it".to_string()));
+        assert!(rivals.contains(&"pick up the cup and move it".to_string()));
+        assert!(!rivals.iter().any(|r| r == "hold the cup and move it"));
+        // One swap at a time, and only into sentences of the grammar.
+        assert!(!rivals.contains(&"move the cup and put it".to_string()));
+        assert!(rivals
+            .iter()
+            .all(|r| g.accepts(&r.split(' ').collect::<Vec<_>>())));
+        let verbs = Vocabulary::default().verbs.len();
+        assert_eq!(rivals.len(), 2 * (verbs - 1));
+        let conj = g.rivals(&words, "conjunction", &any);
+        assert_eq!(
+            conj,
+            ["hold the cup and then move it", "hold the cup or move it"]
+        );
+        // Only the close ones.
+        let short = |_: &[String], other: &[String]| other.len() == 1 && other[0].starts_with('p');
+        let close = g.rivals(&words, "verb", &short);
+        assert!(close.iter().all(|r| !r.contains("pick up")), "{close:?}");
+        assert!(close.contains(&"push the cup and move it".to_string()));
+        assert!(g.rivals(&words, "no such rule", &any).is_empty());
+        assert_eq!(g.phrases("conjunction").len(), 3);
+        let jsgf = sentences_jsgf(&rivals[..2]);
+        assert!(jsgf.starts_with("#JSGF V1.0;"));
+        assert!(jsgf.contains(&format!(
+            "public <utterance> = ( {} ) | ( {} );",
+            rivals[0], rivals[1]
+        )));
     }
 
     #[test]

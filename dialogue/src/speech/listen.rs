@@ -3,7 +3,7 @@
 //! after speech), and a [`Listener`] that decodes and judges them.
 
 use super::{Audio, Heard, Listening, Model, Recognizer, RecognizerError, SpokenGrammar};
-use super::{Vocabulary, MODEL_RATE};
+use super::{RivalCheck, Vocabulary, DEFAULT_RIVAL_MARGIN, MODEL_RATE};
 use std::collections::VecDeque;
 use std::io::Read;
 use std::path::PathBuf;
@@ -151,12 +151,19 @@ fn record() -> Result<Audio, EarsError> {
 /// differently in the two: most wrong sentences heard were a short word or phrase put in
 /// (`on the spoon`, `on you`, `blue cup` for `burger`), which the second, loath to add
 /// words, does not put in, while clear speech comes out the same (for yes/no, a single
-/// word, the second keeps the usual penalty). Its confidence is 1 when
-/// both heard the same words, else 0. Both know the grammar's words as CMUdict and as
+/// word, the second keeps the usual penalty). Neither catches a verb heard as another
+/// (`hold` as `move`): a third look, the [`RivalCheck`], aligns the sentence and each of its
+/// verb-swapped rivals alone with the sound and doubts it when a rival fits within
+/// [`DEFAULT_RIVAL_MARGIN`]. Its confidence is 1 when
+/// both heard the same words and no rival came close, else 0. Both know the grammar's words as CMUdict and as
 /// espeak-ng's British and American English say them ([`super::Pronunciations`]).
 pub struct Listener {
     recognizer: Recognizer,
     second: Recognizer,
+    /// The third look, at the sentence against its rivals (not for yes/no).
+    rivals: Option<RivalCheck>,
+    /// How much better than its best rival a sentence must fit to be sure.
+    rival_margin: i32,
     grammar: SpokenGrammar,
     threshold: f64,
 }
@@ -203,9 +210,22 @@ impl Listener {
                     &["-wip", SECOND_WIP]
                 },
             )?,
+            rivals: if listening == Listening::YesNo {
+                None
+            } else {
+                Some(RivalCheck::new(model, &grammar)?)
+            },
+            rival_margin: DEFAULT_RIVAL_MARGIN,
             grammar,
             threshold,
         })
+    }
+
+    /// The listener with `margin` as the lead over its best rival a sentence needs to be
+    /// sure ([`DEFAULT_RIVAL_MARGIN`]).
+    pub fn with_rival_margin(mut self, margin: i32) -> Listener {
+        self.rival_margin = margin;
+        self
     }
 
     /// Decodes `audio` and judges what was heard.
@@ -219,16 +239,28 @@ impl Listener {
         ))
     }
 
-    /// Decodes `audio`: the first analysis's words, with the two analyses' agreement as the
-    /// confidence (1 or 0), before judging.
+    /// Decodes `audio`: the first analysis's words, with the two analyses' agreement and the
+    /// rival check as the confidence (1 or 0; [`super::Hypothesis::rival_lead`] holds the
+    /// lead over the best rival), before judging.
     pub fn hypothesis(&self, audio: &Audio) -> Result<super::Hypothesis, RecognizerError> {
         let mut first = self.recognizer.decode(audio)?;
         let second = self.second.decode(audio)?;
-        first.confidence = if first.text == second.text && !first.text.is_empty() {
-            1.0
-        } else {
-            0.0
-        };
+        let agree = first.text == second.text && !first.text.is_empty();
+        first.confidence = if agree { 1.0 } else { 0.0 };
+        if let (true, Some(rivals)) = (agree, &self.rivals) {
+            if self
+                .grammar
+                .accepts(&first.text.split(' ').collect::<Vec<_>>())
+            {
+                first.rival_lead = rivals.score(&self.grammar, &first.text, audio)?.lead();
+                if first
+                    .rival_lead
+                    .is_some_and(|lead| lead <= self.rival_margin)
+                {
+                    first.confidence = 0.0;
+                }
+            }
+        }
         Ok(first)
     }
 

@@ -25,6 +25,8 @@ mod person;
 #[cfg(feature = "speech")]
 mod recognizer;
 #[cfg(feature = "speech")]
+mod rivals;
+#[cfg(feature = "speech")]
 mod sphinx;
 #[cfg(feature = "speech")]
 mod voice;
@@ -43,6 +45,8 @@ pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
 pub use recognizer::{
     Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,
 };
+#[cfg(feature = "speech")]
+pub use rivals::{vowel_class, RivalCheck, RivalScore, DEFAULT_RIVAL_MARGIN};
 #[cfg(feature = "speech")]
 pub use voice::{
     installed_voices, render, Mouth, Speaker, VoiceError, Voices, DEFAULT_PITCH, DEFAULT_SPEED,

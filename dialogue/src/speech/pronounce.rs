@@ -2,7 +2,10 @@
 //! and rhotic) plus each word as espeak-ng says it in British and American English, its IPA
 //! turned into the model's phones ([`ipa_to_phones`]). British speech drops the `r` of
 //! `under`, `burger` or `near` (`ˈʌndə`, `bˈɜːɡə`, `nˈɪə`), which CMUdict lacks; without
-//! those the recognizer forced `under` onto `on` and `burger` onto `blue cup`.
+//! those the recognizer forced `under` onto `on` and `burger` onto `blue cup`. Its
+//! `əʊ` (`hold`, `holding`, `no`) starts as a schwa, not as the American `oʊ`: written as
+//! the model's `AH UH` (CMUdict's `OW` stays), British `hold` is no longer heard as
+//! `please move` (the round trip's seed 7: 85 right and 4 wrong, then 91 and 2).
 //!
 //! The recognizer is given a dictionary of the grammar's words alone
 //! ([`grammar_dictionary`]), written to a temporary file.
@@ -17,7 +20,7 @@ const IPA: &[(&str, &[&str])] = &[
     ("aɪ", &["AY"]),
     ("ɔɪ", &["OY"]),
     ("aʊ", &["AW"]),
-    ("əʊ", &["OW"]),
+    ("əʊ", &["AH", "UH"]),
     ("oʊ", &["OW"]),
     ("ɪə", &["IH", "AH"]),
     ("iə", &["IH", "AH"]),
@@ -211,7 +214,7 @@ mod tests {
         assert_eq!(ipa_to_phones("ˌʌndɚ"), Some(vec!["AH", "N", "D", "ER"]));
         assert_eq!(
             ipa_to_phones("hˈəʊldɪŋ"),
-            Some(vec!["HH", "OW", "L", "D", "IH", "NG"])
+            Some(vec!["HH", "AH", "UH", "L", "D", "IH", "NG"])
         );
         assert_eq!(ipa_to_phones("tʃˈɛə"), Some(vec!["CH", "EH", "AH"]));
         assert_eq!(ipa_to_phones("ʍ"), None, "an unknown symbol");

@@ -118,6 +118,11 @@ pub struct Hypothesis {
     /// The words of the best path with their frames and scores, silences and fillers
     /// included (`<s>`, `<sil>`, `</s>`, `(NULL)`).
     pub segments: Vec<Segment>,
+    /// How much better the words fit the sound than their best-fitting rival (the same
+    /// sentence with one verb or conjunction swapped; log, base 1.0001, of the acoustic
+    /// likelihood; negative when the rival fits better), when a
+    /// [`Listener`](super::Listener) checked them against their rivals.
+    pub rival_lead: Option<i32>,
 }
 
 /// One word of a hypothesis, where it lies and how well it fits.
@@ -255,10 +260,38 @@ impl Recognizer {
     /// least significant bits (seeded, so decoding is repeatable) is added: digital silence
     /// has no spectrum to take the logarithm of.
     pub fn decode(&self, audio: &Audio) -> Result<Hypothesis, RecognizerError> {
+        let samples = self.padded(audio);
+        // The decoder's running cepstral mean starts from the model's guess, which fits
+        // espeak-ng's (and many a microphone's) sound badly: a fresh decoder hears its first
+        // utterance once to set it, then decodes it for real.
+        if !self.primed.replace(true) {
+            self.decode_samples(&samples)?;
+        }
+        self.decode_samples(&samples)
+    }
+
+    /// Decodes one utterance of `audio` as [`Recognizer::decode`] does, but held to the JSGF
+    /// grammar `jsgf` (kept as the search `name`, which later utterances are decoded with too):
+    /// a grammar of a few sentences scores how well each fits the sound.
+    pub fn decode_with(
+        &self,
+        name: &str,
+        jsgf: &str,
+        audio: &Audio,
+    ) -> Result<Hypothesis, RecognizerError> {
+        self.decoder
+            .use_jsgf(name, jsgf)
+            .map_err(RecognizerError::Decoder)?;
+        self.decode(audio)
+    }
+
+    /// `audio` at the recognizer's rate as 16-bit samples, with half a second of silence
+    /// before and after and a seeded dither.
+    fn padded(&self, audio: &Audio) -> Vec<i16> {
         let speech = audio.resampled(self.rate).to_i16();
         let pad = self.rate as usize / 2;
         let mut state: u32 = 0x2545_F491;
-        let samples: Vec<i16> = std::iter::repeat_n(0, pad)
+        std::iter::repeat_n(0, pad)
             .chain(speech)
             .chain(std::iter::repeat_n(0, pad))
             .map(|s: i16| {
@@ -267,14 +300,7 @@ impl Recognizer {
                 state ^= state << 5;
                 s.saturating_add((state % 7) as i16 - 3)
             })
-            .collect();
-        // The decoder's running cepstral mean starts from the model's guess, which fits
-        // espeak-ng's (and many a microphone's) sound badly: a fresh decoder hears its first
-        // utterance once to set it, then decodes it for real.
-        if !self.primed.replace(true) {
-            self.decode_samples(&samples)?;
-        }
-        self.decode_samples(&samples)
+            .collect()
     }
 
     /// Decodes one utterance of 16-bit samples at the recognizer's rate.
@@ -321,6 +347,7 @@ impl Recognizer {
             score,
             frames: self.decoder.n_frames(),
             segments,
+            rival_lead: None,
         })
     }
 }

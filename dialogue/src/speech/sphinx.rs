@@ -68,6 +68,12 @@ extern "C" {
         out_lback: *mut i32,
     ) -> i32;
     fn ps_seg_free(seg: *mut ps_seg_t);
+    fn ps_set_jsgf_string(
+        ps: *mut ps_decoder_t,
+        name: *const c_char,
+        jsgf_string: *const c_char,
+    ) -> c_int;
+    fn ps_set_search(ps: *mut ps_decoder_t, name: *const c_char) -> c_int;
 }
 
 /// One word of the best path as PocketSphinx reports it.
@@ -128,6 +134,25 @@ impl Decoder {
             }
             if ps_end_utt(self.raw) < 0 {
                 return Err("end the utterance");
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds (or replaces) the search `name` held to the JSGF grammar `jsgf` and makes it the
+    /// one the next utterances are decoded with; `Err` says why PocketSphinx refused it.
+    pub fn use_jsgf(&self, name: &str, jsgf: &str) -> Result<(), String> {
+        let c_name =
+            CString::new(name).map_err(|_| format!("the search name {name:?} holds a NUL byte"))?;
+        let c_jsgf = CString::new(jsgf).map_err(|_| "the grammar holds a NUL byte".to_string())?;
+        // SAFETY: a live decoder; both strings are NUL-terminated and alive for the calls
+        // (PocketSphinx copies what it keeps).
+        unsafe {
+            if ps_set_jsgf_string(self.raw, c_name.as_ptr(), c_jsgf.as_ptr()) < 0 {
+                return Err(format!("it refused the grammar of the search `{name}`"));
+            }
+            if ps_set_search(self.raw, c_name.as_ptr()) < 0 {
+                return Err(format!("it could not switch to the search `{name}`"));
             }
         }
         Ok(())
