@@ -168,7 +168,7 @@ mod with_speech {
     }
 
     #[test]
-    #[ignore = "not met yet: the cut audio is heard as `place the cup on the tray` (README, Speech)"]
+    #[ignore = "not met yet: the cut audio is heard sure as `place the cup on the tray` (the rival check swaps verbs, not objects; README, Speech)"]
     fn a_cut_sentence_is_not_acted_on() {
         let dir = scratch("cut");
         // The last word cut off: whatever is heard, the tree of another sentence is not printed.
@@ -192,7 +192,7 @@ mod with_speech {
     }
 
     #[test]
-    #[ignore = "not met yet: the recipe name `breakfast` is heard as `blue blue` (README, Speech)"]
+    #[ignore = "not met yet: the recipe name `breakfast` said alone is heard as `blue blue` (asked back, so the name is never had; README, Speech)"]
     fn a_recipe_is_taught_by_voice() {
         let dir = scratch("teach");
         let lines = [

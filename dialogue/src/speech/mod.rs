@@ -32,7 +32,7 @@ mod sphinx;
 mod voice;
 
 pub use audio::{load_for_model, to_wav, Audio, AudioError, MODEL_RATE};
-pub use grammar::{Listening, SpokenGrammar};
+pub use grammar::{sentences_jsgf, Listening, SpokenGrammar};
 pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};
 

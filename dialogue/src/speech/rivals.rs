@@ -16,7 +16,7 @@
 //! searched together (the search finds their best by the whole path's score, not the
 //! acoustic one), and other front ends (VTLN warps 0.85–1.15, 22.05 kHz) hear the same swaps.
 
-use super::grammar::sentences_jsgf;
+use super::sentences_jsgf;
 use super::{Audio, Hypothesis, Model, Recognizer, RecognizerError, SpokenGrammar};
 use std::collections::BTreeMap;
 
