@@ -25,12 +25,14 @@ mod person;
 #[cfg(feature = "speech")]
 mod recognizer;
 #[cfg(feature = "speech")]
+mod rivals;
+#[cfg(feature = "speech")]
 mod sphinx;
 #[cfg(feature = "speech")]
 mod voice;
 
 pub use audio::{load_for_model, to_wav, Audio, AudioError, MODEL_RATE};
-pub use grammar::{Listening, SpokenGrammar};
+pub use grammar::{sentences_jsgf, Listening, SpokenGrammar};
 pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};
 
@@ -43,6 +45,8 @@ pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
 pub use recognizer::{
     Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,
 };
+#[cfg(feature = "speech")]
+pub use rivals::{vowel_class, RivalCheck, RivalScore, DEFAULT_RIVAL_MARGIN};
 #[cfg(feature = "speech")]
 pub use voice::{
     installed_voices, render, Mouth, Speaker, VoiceError, Voices, DEFAULT_PITCH, DEFAULT_SPEED,
