@@ -8,8 +8,11 @@
 //! enough agents. Independent WHILEs with few agents (the AND-of-two-WHILEs deadlock) are
 //! among the shapes generated.
 
-use grove_agents::scenario::{ProfileSpec, RobotSpec};
-use grove_agents::world::generic_profile;
+mod team_support;
+
+use team_support::long_reach;
+
+use grove_agents::scenario::RobotSpec;
 use grove_agents::{robots_from_arg, Metric, Setup};
 use grove_framework::runtime::{block_on_virtual, Delays, RunError};
 use grove_framework::task::{GoalKind, Leaf, Node, Tree};
@@ -164,22 +167,6 @@ proptest! {
         let shape = Shape::Goal(kind, parts);
         run_and_judge(&shape, &long_reach(needed(&shape) + extra), seed, max_delay_ms)?;
     }
-}
-
-/// `n` generic robots that reach the whole table. With the stock reach some spots are within
-/// one robot's reach only; when every robot able to finish an action is holding, or a knocked
-/// object rolls out of the free robots' reach mid-action, nobody can finish it without dropping
-/// a hold. That is the world's doing, not admission's, so this test leaves reach out of it.
-fn long_reach(n: usize) -> Vec<RobotSpec> {
-    let mut profile = generic_profile();
-    profile.reach.max_distance = 2.0;
-    (1..=n)
-        .map(|i| RobotSpec {
-            name: Some(format!("robot{i}")),
-            profile: Some(ProfileSpec::Inline(profile.clone())),
-            base: None,
-        })
-        .collect()
 }
 
 /// Runs the tree of `shape` with `robots` and judges the trace.

@@ -5,8 +5,10 @@
 //! no leaf done twice, THEN order, one OR branch, every WHILE's hold kept. `PROPTEST_CASES`
 //! sets the number of cases (48 by default, a few seconds).
 
-use grove_agents::scenario::{ProfileSpec, RobotSpec};
-use grove_agents::world::generic_profile;
+mod team_support;
+
+use team_support::long_reach;
+
 use grove_agents::{Metric, Setup};
 use grove_framework::runtime::{block_on_virtual, Delays};
 use grove_framework::task::{GoalKind, Leaf, Node, Tree};
@@ -69,21 +71,6 @@ fn build(s: &Shape, next: &mut usize) -> Node {
             Node::goal(GoalKind::While, vec![hold, build(a, next)])
         }
     }
-}
-
-/// `n` generic robots that reach the whole table (as in `tests/joint_execution.rs`: with the
-/// stock reach a knocked object may roll out of every free robot's reach mid-action, which is
-/// the world's doing, not admission's).
-fn long_reach(n: usize) -> Vec<RobotSpec> {
-    let mut profile = generic_profile();
-    profile.reach.max_distance = 2.0;
-    (1..=n)
-        .map(|i| RobotSpec {
-            name: Some(format!("robot{i}")),
-            profile: Some(ProfileSpec::Inline(profile.clone())),
-            base: None,
-        })
-        .collect()
 }
 
 fn cases() -> u32 {

@@ -3,8 +3,12 @@
 //! a WHILE is refused before it starts, a failing holder releases the WHILE cleanly, and
 //! independent WHILEs with too few free arms take turns instead of deadlocking.
 
+mod team_support;
+
+use team_support::generated;
+
 use grove_agents::world::SimObject;
-use grove_agents::{robots_from_arg, Metric, Scenario, Setup, SimBody};
+use grove_agents::{Metric, Scenario, Setup, SimBody};
 use grove_framework::parse;
 use grove_framework::runtime::{
     Body, BodyError, BoxFuture, Capability, Delays, Fault, RunError, RunReport, Team,
@@ -59,16 +63,6 @@ fn step_at(trace: &Trace, path: &[usize], agent: &str, step: &str) -> Option<f64
         }
         _ => None,
     })
-}
-
-fn generated(tree: &str, robots: &str, seed: u64) -> Setup {
-    Setup::generated(
-        parse(tree).unwrap(),
-        &robots_from_arg(robots).unwrap(),
-        seed,
-        Metric::Grasp,
-    )
-    .unwrap()
 }
 
 fn assert_valid(tree: &Tree, report: &RunReport) {

@@ -3,8 +3,10 @@
 //! still finish; a free agent dying while both hold leaves the other to finish. Every run is
 //! judged by the independent checker.
 
-use grove_agents::{robots_from_arg, Metric, Setup};
-use grove_framework::parse;
+mod team_support;
+
+use team_support::generated;
+
 use grove_framework::runtime::{Delays, RunReport};
 use grove_framework::task::Tree;
 use grove_framework::trace::{NodeState, Trace};
@@ -54,16 +56,6 @@ fn attempts(trace: &Trace, path: &[usize]) -> Vec<Attempt> {
 fn overlap(a: &[Attempt], b: &[Attempt]) -> bool {
     a.iter()
         .any(|x| b.iter().any(|y| x.start < y.end && y.start < x.end))
-}
-
-fn generated(tree: &str, robots: &str, seed: u64) -> Setup {
-    Setup::generated(
-        parse(tree).unwrap(),
-        &robots_from_arg(robots).unwrap(),
-        seed,
-        Metric::Grasp,
-    )
-    .unwrap()
 }
 
 fn assert_valid(tree: &Tree, report: &RunReport, what: &str) {
