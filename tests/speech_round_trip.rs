@@ -5,7 +5,7 @@
 //! recognizer is unsure of is asked back, never acted on: no wrong tree may come out sure.
 //!
 //! `GROVE_SPEECH_SENTENCES=N` sets how many sentences (default 100) and `GROVE_SPEECH_SEED=S`
-//! which (default 2026; the README also reports seeds 7, 11 and 3), and
+//! which (default 2026; the README also reports seeds 7, 11, 3 and 5), and
 //! `GROVE_SPEECH_RIVAL_MARGIN=M` the rival check's margin (each sentence's lead over its
 //! best rival is printed, so one run with `-2147483647` gives the trade-off of every margin);
 //! the figure printed with `--nocapture` is the one in the README.
@@ -149,9 +149,9 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         eprintln!("wrong: {w}");
     }
     // The goal (>= 90% right, no wrong tree acted on) holds on the default seed's
-    // sentences and on seeds 7 and 11 (README, "Speech"); other seeds are guarded against
-    // getting worse than measured (seed 3: 95 right, 1 wrong, an object heard as another).
-    let (least, most_wrong) = if [DEFAULT_SEED, 7, 11].contains(&seed) {
+    // sentences and on seeds 7, 11 and 5 (README, "Speech"); other seeds are guarded against
+    // getting worse than measured (seed 3: 94 right, 1 wrong, `burger` heard as `blue cup`).
+    let (least, most_wrong) = if [DEFAULT_SEED, 7, 11, 5].contains(&seed) {
         (0.90, 0)
     } else {
         (0.85, n.div_ceil(50))

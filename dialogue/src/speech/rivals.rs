@@ -8,6 +8,11 @@
 //! one verb swapped for a verb whose first vowel is of the same kind but another vowel
 //! ([`vowel_class`]: `put`, `move`, `hold`, `pour` have different back rounded vowels, which
 //! the model confuses; `push` is no rival of `put`, whose vowel it shares).
+//! The same for an object heard as a longer one's first word (seed 5's `the black leg or`
+//! heard as `the box and`): a one-word object's rivals are the two-word objects whose first
+//! word begins with the same phone (`box`: `blue cup`, `blue leg`, `black leg`). Not the other
+//! way (`blue cup` for `burger`), nor objects of the same length: right `black leg`
+//! sentences fitted `box` or `blue leg` better than themselves (measured on seed 7).
 //! When the best rival's acoustic score comes within [`DEFAULT_RIVAL_MARGIN`] of the sentence
 //! heard, or beats it, the sentence is not sure.
 //!
@@ -26,6 +31,30 @@ use std::collections::BTreeMap;
 /// best rival by at most 13 (most by less than 0), the right ones by 31 or more but five;
 /// on seeds 5 and 13, not looked at before, one swap led by 24 (20 let it through).
 pub const DEFAULT_RIVAL_MARGIN: i32 = 30;
+
+/// The grammar's rule whose phrases are the objects (`cup`, `blue cup`, `black leg`).
+const OBJECT_RULE: &str = "thing";
+
+/// The first phone of a phone sequence (`B` of `B ER G ER`).
+fn onset(phones: &str) -> Option<&str> {
+    phones.split_whitespace().next()
+}
+
+/// Whether `other` has more words than `said` and a first word beginning with the same phone
+/// as `said`'s, by the first phones of each word's pronunciations in `onsets` (`box` and
+/// `black leg`; not `black leg` and `box`, nor `blue leg`, which the alignment alone does
+/// not tell from `black leg`: right `black leg` sentences fitted them better, measured).
+fn close_onsets(onsets: &BTreeMap<String, Vec<String>>, said: &[String], other: &[String]) -> bool {
+    match (said.first(), other.first()) {
+        (Some(wa), Some(wb)) if said.len() < other.len() => {
+            match (onsets.get(wa), onsets.get(wb)) {
+                (Some(a), Some(b)) => a.iter().any(|x| b.contains(x)),
+                _ => false,
+            }
+        }
+        _ => false,
+    }
+}
 
 /// The kinds of vowel whose verbs are rivals (CMUdict's phones): back rounded, front close,
 /// front mid, open. Other vowels are each a kind of their own.
@@ -86,6 +115,9 @@ pub struct RivalCheck {
     /// The first words of each verb phrase, with the kinds of their vowels (one per
     /// pronunciation CMUdict has).
     verb_vowels: BTreeMap<String, Vec<(String, String)>>,
+    /// The first words of each object phrase, with the first phone of each pronunciation
+    /// CMUdict has.
+    object_onsets: BTreeMap<String, Vec<String>>,
 }
 
 impl RivalCheck {
@@ -109,9 +141,22 @@ impl RivalCheck {
                 (word, kinds)
             })
             .collect();
+        let object_firsts: std::collections::BTreeSet<String> = grammar
+            .phrases(OBJECT_RULE)
+            .into_iter()
+            .filter_map(|p| p.into_iter().next())
+            .collect();
+        let object_onsets = super::pronounce::dictionary_entries(&cmudict, &object_firsts)
+            .into_iter()
+            .map(|(word, prons)| {
+                let onsets = prons.iter().filter_map(|p| onset(p)).map(String::from);
+                (word, onsets.collect())
+            })
+            .collect();
         Ok(RivalCheck {
             recognizer: Recognizer::new(model, grammar)?,
             verb_vowels,
+            object_onsets,
         })
     }
 
@@ -129,9 +174,22 @@ impl RivalCheck {
             }
     }
 
-    /// The rivals of the sentence `words` in `grammar`.
+    /// Whether the object phrases `said` and `other` are rivals: `other` longer, with
+    /// first words that begin with the same phone (`burger` and `blue cup`, `box` and `black leg`: objects
+    /// the recognizer heard as each other; README "Speech").
+    fn close_object(&self, said: &[String], other: &[String]) -> bool {
+        close_onsets(&self.object_onsets, said, other)
+    }
+
+    /// The rivals of the sentence `words` in `grammar`: verb swaps, then object swaps.
     pub fn rivals(&self, grammar: &SpokenGrammar, words: &[&str]) -> Vec<String> {
-        grammar.rivals(words, "verb", &|said, other| self.close(said, other))
+        let mut out = grammar.rivals(words, "verb", &|said, other| self.close(said, other));
+        out.extend(grammar.rivals(words, OBJECT_RULE, &|said, other| {
+            self.close_object(said, other)
+        }));
+        out.sort();
+        out.dedup();
+        out
     }
 
     /// Scores the sentence `heard` (a whole sentence of `grammar`) and its rivals against
@@ -226,5 +284,56 @@ mod tests {
             ..score
         };
         assert_eq!(alone.lead(), None);
+    }
+
+    #[test]
+    fn objects_of_the_same_onset_are_rivals() {
+        let onsets: BTreeMap<String, Vec<String>> = [
+            ("burger", vec!["B"]),
+            ("blue", vec!["B"]),
+            ("box", vec!["B"]),
+            ("cup", vec!["K"]),
+            ("green", vec!["G"]),
+        ]
+        .into_iter()
+        .map(|(w, o)| (w.to_string(), o.into_iter().map(String::from).collect()))
+        .collect();
+        let p = |s: &str| s.split(' ').map(String::from).collect::<Vec<_>>();
+        let close = |a: &str, b: &str| close_onsets(&onsets, &p(a), &p(b));
+        assert!(close("burger", "blue cup"));
+        assert!(close("box", "blue leg"));
+        assert!(!close("blue leg", "box"), "shorter");
+        assert!(!close("burger", "cup"), "another onset");
+        assert!(!close("blue cup", "blue leg"), "the same length");
+        assert!(!close("burger", "box"), "the same length");
+        assert!(!close("burger", "sugar"), "a word without a pronunciation");
+        assert_eq!(onset("B ER G ER"), Some("B"));
+        assert_eq!(onset(""), None);
+
+        // In the grammar: each object of the sentence swapped, one at a time.
+        let g = SpokenGrammar::new(
+            &super::super::Vocabulary::default(),
+            super::super::Listening::Instruction,
+        );
+        let words = ["put", "the", "burger", "on", "the", "box"];
+        let rivals = g.rivals(&words, OBJECT_RULE, &|a, b| close_onsets(&onsets, a, b));
+        assert!(rivals.contains(&"put the blue cup on the box".to_string()));
+        assert!(!rivals.contains(&"put the box on the box".to_string()));
+        assert!(rivals.contains(&"put the burger on the blue leg".to_string()));
+        assert!(!rivals.iter().any(|r| r.contains("green")), "{rivals:?}");
+        // One swap at a time.
+        assert!(!rivals.contains(&"put the blue cup on the blue leg".to_string()));
+        let longer = ["put", "the", "black", "leg", "on", "the", "box"];
+        let rivals = g.rivals(&longer, OBJECT_RULE, &|a, b| close_onsets(&onsets, a, b));
+        assert_eq!(
+            rivals,
+            [
+                "put the black leg on the blue cup",
+                "put the black leg on the blue leg"
+            ]
+        );
+        assert!(rivals
+            .iter()
+            .all(|r| g.accepts(&r.split(' ').collect::<Vec<_>>())));
     }
 }
