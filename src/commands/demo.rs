@@ -1,7 +1,7 @@
 //! `grove demo`: the tea-time task of figures 3.1 / 4.4 with two simulated robots, its timeline
 //! on the terminal and its timing diagram as SVG.
 
-use super::run::{run as run_task, Args as RunArgs, MetricArg};
+use super::run::{run as run_task, Args as RunArgs, MetricArg, TableArgs};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -31,11 +31,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         println!("task: {TEA_TIME}\n");
     }
     run_task(RunArgs {
-        task: Some(TEA_TIME.to_string()),
-        scenario: None,
-        robots: Some("2".into()),
-        seed: Some(args.seed),
-        metric: MetricArg::Grasp,
+        table: TableArgs {
+            task: Some(TEA_TIME.to_string()),
+            scenario: None,
+            robots: Some("2".into()),
+            seed: Some(args.seed),
+            metric: MetricArg::Grasp,
+        },
         json: args.json,
         trace: None,
         diagram: Some(args.diagram),

@@ -22,9 +22,10 @@ use std::time::Duration;
 /// The largest `--max-delay`: a day, in milliseconds (a run gives up after a virtual day).
 pub const MAX_DELAY_MS: u64 = 86_400_000;
 
-/// Arguments of `grove run`.
-#[derive(clap::Args)]
-pub struct Args {
+/// What a run is carried out on: the task, the team, the world's seed and the metric. Shared by
+/// `grove run` and every process of a team spread over processes (`grove agent`, `grove world`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct TableArgs {
     /// The task: a tree in notation, or a task file (YAML/JSON).
     #[arg(
         long,
@@ -44,6 +45,14 @@ pub struct Args {
     /// Allocate by `distance` alone, or by distance and `grasp` score (equation 7.1).
     #[arg(long, value_enum, default_value_t = MetricArg::Grasp)]
     pub metric: MetricArg,
+}
+
+/// Arguments of `grove run`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The table: task, team, seed, metric.
+    #[command(flatten)]
+    pub table: TableArgs,
     /// Print JSON Lines, one per node state change (and other events), nothing else.
     #[arg(long)]
     pub json: bool,
@@ -213,31 +222,33 @@ impl From<MetricArg> for Metric {
     }
 }
 
-/// Builds the setup a run's arguments describe.
-pub fn setup(
-    task: Option<&str>,
-    scenario: Option<&PathBuf>,
-    robots: Option<&str>,
-    seed: Option<u64>,
-    metric: Metric,
-) -> anyhow::Result<Setup> {
-    let robots = robots.map(robots_from_arg).transpose()?;
-    if let Some(path) = scenario {
-        let scn = Scenario::load(path)?;
-        return Ok(Setup::from_scenario(
-            &scn,
-            &path.display().to_string(),
-            robots,
-            seed,
+impl TableArgs {
+    /// Builds the setup these arguments describe.
+    pub fn setup(&self) -> anyhow::Result<Setup> {
+        let metric = self.metric.into();
+        let robots = self.robots.as_deref().map(robots_from_arg).transpose()?;
+        if let Some(path) = &self.scenario {
+            let scn = Scenario::load(path)?;
+            return Ok(Setup::from_scenario(
+                &scn,
+                &path.display().to_string(),
+                robots,
+                self.seed,
+                metric,
+            )?);
+        }
+        let tree: Tree = super::read_tree(self.task.as_deref().unwrap_or_default())?;
+        let robots = match robots {
+            Some(r) => r,
+            None => robots_from_arg("2")?,
+        };
+        Ok(Setup::generated(
+            tree,
+            &robots,
+            self.seed.unwrap_or(1),
             metric,
-        )?);
+        )?)
     }
-    let tree: Tree = super::read_tree(task.unwrap_or_default())?;
-    let robots = match robots {
-        Some(r) => r,
-        None => robots_from_arg("2")?,
-    };
-    Ok(Setup::generated(tree, &robots, seed.unwrap_or(1), metric)?)
 }
 
 /// Runs `grove run`.
@@ -248,13 +259,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if super::run_human::wanted(&args)? {
         return super::run_human::run(&args);
     }
-    let setup = setup(
-        args.task.as_deref(),
-        args.scenario.as_ref(),
-        args.robots.as_deref(),
-        args.seed,
-        args.metric.into(),
-    )?;
+    let setup = args.table.setup()?;
     let agents: Vec<String> = setup.world.robots.iter().map(|r| r.name.clone()).collect();
     let server = serve_monitor(&args, &setup.tree, &agents)?;
     let show_progress =
@@ -285,7 +290,7 @@ pub(crate) fn serve_monitor(
     let title = format!(
         "grove run: {} agents, seed {}{}",
         agents.len(),
-        args.seed.unwrap_or(1),
+        args.table.seed.unwrap_or(1),
         if args.realtime {
             ", wall clock"
         } else {
@@ -333,7 +338,7 @@ pub(crate) struct Faults {
 impl Faults {
     /// The faults `args` ask for.
     pub(crate) fn of(args: &Args) -> Faults {
-        let seed = args.seed.unwrap_or(1);
+        let seed = args.table.seed.unwrap_or(1);
         Faults {
             seed,
             max_delay: args.max_delay,

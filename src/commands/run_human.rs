@@ -24,10 +24,10 @@ use std::sync::Arc;
 
 /// Whether this run has people in its team.
 pub fn wanted(args: &Args) -> anyhow::Result<bool> {
-    if let Some(r) = &args.robots {
+    if let Some(r) = &args.table.robots {
         return Ok(has_people(r));
     }
-    if let Some(path) = &args.scenario {
+    if let Some(path) = &args.table.scenario {
         return Ok(scenario_has_people(&Scenario::load(path)?));
     }
     if args.person.is_some() {
@@ -37,23 +37,28 @@ pub fn wanted(args: &Args) -> anyhow::Result<bool> {
 }
 
 fn setup(args: &Args) -> anyhow::Result<HumanSetup> {
-    let team = args.robots.as_deref().map(team_from_arg).transpose()?;
-    let metric = args.metric.into();
-    let mut setup = match &args.scenario {
+    let team = args
+        .table
+        .robots
+        .as_deref()
+        .map(team_from_arg)
+        .transpose()?;
+    let metric = args.table.metric.into();
+    let mut setup = match &args.table.scenario {
         Some(path) => {
             let scn = Scenario::load(path)?;
             HumanSetup::from_scenario(
                 &scn,
                 &path.display().to_string(),
                 team.as_deref(),
-                args.seed,
+                args.table.seed,
                 metric,
             )?
         }
         None => {
-            let tree = super::read_tree(args.task.as_deref().unwrap_or_default())?;
+            let tree = super::read_tree(args.table.task.as_deref().unwrap_or_default())?;
             let team = team.unwrap_or_default();
-            HumanSetup::generated(tree, &team, args.seed.unwrap_or(1), metric)?
+            HumanSetup::generated(tree, &team, args.table.seed.unwrap_or(1), metric)?
         }
     };
     if let Some(path) = &args.person {

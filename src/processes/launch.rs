@@ -126,11 +126,7 @@ fn spawn(args: &[String], piped_out: bool) -> anyhow::Result<Child> {
 pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
     check_args(args)?;
     let team = TeamArgs {
-        task: args.task.clone(),
-        scenario: args.scenario.clone(),
-        robots: args.robots.clone(),
-        seed: args.seed,
-        metric: args.metric,
+        table: args.table.clone(),
         team: args.distributed.team.clone(),
         zenoh_config: args.distributed.zenoh_config.clone(),
         speed: args.distributed.speed,
@@ -165,7 +161,7 @@ pub fn run(args: &Args) -> anyhow::Result<ExitCode> {
             let title = format!(
                 "grove run --processes: {} agents, seed {}, {}x wall clock",
                 roster.names().len(),
-                args.seed.unwrap_or(1),
+                args.table.seed.unwrap_or(1),
                 args.distributed.speed
             );
             let hub = Arc::new(Hub::new(monitor::meta(

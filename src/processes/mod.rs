@@ -36,25 +36,9 @@ pub const DEFAULT_ENDPOINT: &str = "tcp/127.0.0.1:7447";
 /// name, the zenoh configuration and the clock.
 #[derive(clap::Args, Clone, Debug)]
 pub struct TeamArgs {
-    /// The task: a tree in notation, or a task file (YAML/JSON).
-    #[arg(
-        long,
-        conflicts_with = "scenario",
-        required_unless_present = "scenario"
-    )]
-    pub task: Option<String>,
-    /// A scenario file: task, team and objects (YAML/JSON).
-    #[arg(long)]
-    pub scenario: Option<PathBuf>,
-    /// The team: a count of generic robots (2), or built-in profiles (pr2,baxter).
-    #[arg(long)]
-    pub robots: Option<String>,
-    /// The seed of the generated world and of grasp outcomes.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Allocate by `distance` alone, or by distance and `grasp` score (equation 7.1).
-    #[arg(long, value_enum, default_value_t = crate::commands::run::MetricArg::Grasp)]
-    pub metric: crate::commands::run::MetricArg,
+    /// The table: task, team, seed, metric.
+    #[command(flatten)]
+    pub table: crate::commands::run::TableArgs,
     /// The team's name on the network: processes of other teams are not heard.
     #[arg(long, default_value = DEFAULT_TEAM)]
     pub team: String,
@@ -121,13 +105,7 @@ pub fn parse_speed(s: &str) -> Result<f64, String> {
 impl TeamArgs {
     /// The table these arguments describe.
     pub fn setup(&self) -> anyhow::Result<Setup> {
-        crate::commands::run::setup(
-            self.task.as_deref(),
-            self.scenario.as_ref(),
-            self.robots.as_deref(),
-            self.seed,
-            self.metric.into(),
-        )
+        self.table.setup()
     }
 
     /// The team's roster: its robots' names, in the world's order.
@@ -152,19 +130,19 @@ impl TeamArgs {
     /// The arguments again, for a child process.
     pub fn to_args(&self, epoch_ms: u64) -> Vec<String> {
         let mut out = Vec::new();
-        if let Some(t) = &self.task {
+        if let Some(t) = &self.table.task {
             out.extend(["--task".to_string(), t.clone()]);
         }
-        if let Some(s) = &self.scenario {
+        if let Some(s) = &self.table.scenario {
             out.extend(["--scenario".to_string(), s.display().to_string()]);
         }
-        if let Some(r) = &self.robots {
+        if let Some(r) = &self.table.robots {
             out.extend(["--robots".to_string(), r.clone()]);
         }
-        if let Some(s) = self.seed {
+        if let Some(s) = self.table.seed {
             out.extend(["--seed".to_string(), s.to_string()]);
         }
-        let metric = match self.metric {
+        let metric = match self.table.metric {
             crate::commands::run::MetricArg::Distance => "distance",
             crate::commands::run::MetricArg::Grasp => "grasp",
         };
