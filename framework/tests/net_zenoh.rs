@@ -45,6 +45,26 @@ async fn until(mut cond: impl FnMut() -> bool) -> bool {
     false
 }
 
+/// A zenoh router listening on `endpoint`, configured from `file` (or defaults).
+async fn router(file: Option<&std::path::Path>, endpoint: &str) -> engine::Session {
+    let endpoints = Endpoints {
+        listen: vec![endpoint.to_string()],
+        ..Endpoints::default()
+    };
+    engine::open(config(file, &endpoints).unwrap())
+        .await
+        .unwrap()
+}
+
+/// The configuration of a client of the router on `endpoint`, from `file` (or defaults).
+fn client_of(file: Option<&std::path::Path>, endpoint: &str) -> engine::Config {
+    let endpoints = Endpoints {
+        connect: vec![endpoint.to_string()],
+        ..Endpoints::default()
+    };
+    config(file, &endpoints).unwrap()
+}
+
 fn data(from: u16, seq: u64) -> Frame {
     Frame::Data {
         from: AgentIx(from),
@@ -57,30 +77,8 @@ fn data(from: u16, seq: u64) -> Frame {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn frames_and_liveliness_cross_and_strangers_are_not_heard() {
     let endpoint = format!("tcp/127.0.0.1:{}", port());
-    let router = engine::open(
-        config(
-            None,
-            &Endpoints {
-                listen: vec![endpoint.clone()],
-                connect: vec![],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap(),
-    )
-    .await
-    .unwrap();
-    let client = || {
-        config(
-            None,
-            &Endpoints {
-                listen: vec![],
-                connect: vec![endpoint.clone()],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap()
-    };
+    let router = router(None, &endpoint).await;
+    let client = || client_of(None, &endpoint);
     let names = vec!["robot1".to_string(), "robot2".to_string()];
     let tea = Roster::new("tea", names.clone()).unwrap();
     let other = Roster::new("other", names).unwrap();
@@ -205,30 +203,8 @@ async fn wrong_credentials_cannot_join_the_team() {
         &format!("dictionary_file: \"{}\"", users.display()),
     );
     let endpoint = format!("tcp/127.0.0.1:{}", port());
-    let router = engine::open(
-        config(
-            Some(&router_file),
-            &Endpoints {
-                listen: vec![endpoint.clone()],
-                connect: vec![],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap(),
-    )
-    .await
-    .unwrap();
-    let client = |file: &std::path::Path| {
-        config(
-            Some(file),
-            &Endpoints {
-                listen: vec![],
-                connect: vec![endpoint.clone()],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap()
-    };
+    let router = router(Some(&router_file), &endpoint).await;
+    let client = |file: &std::path::Path| client_of(Some(file), &endpoint);
     let roster = Roster::new("tea", vec!["robot1".into(), "robot2".into()]).unwrap();
     let good = write_config(
         &dir,
@@ -398,28 +374,8 @@ async fn bench_claim_latency_and_throughput() {
     );
     measure("in-process LocalNetwork", local.clone(), local, async {}).await;
     let endpoint = format!("tcp/127.0.0.1:{}", port());
-    let router = engine::open(
-        config(
-            None,
-            &Endpoints {
-                listen: vec![endpoint.clone()],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap(),
-    )
-    .await
-    .unwrap();
-    let client = || {
-        config(
-            None,
-            &Endpoints {
-                connect: vec![endpoint.clone()],
-                ..Endpoints::default()
-            },
-        )
-        .unwrap()
-    };
+    let router = router(None, &endpoint).await;
+    let client = || client_of(None, &endpoint);
     let roster = Roster::new("bench", vec!["robot1".into(), "robot2".into()]).unwrap();
     let a = ZenohTransport::open(client(), roster.clone(), Some("robot1"))
         .await
