@@ -134,6 +134,17 @@ impl Abilities {
         }
     }
 
+    /// Until when (virtual nanoseconds) an agent may still wait for a teammate on `child` at
+    /// `now`: [`PATIENCE`] after the leaf became offerable; `None` once that is over.
+    pub fn patience(&self, child: usize, now: u64) -> Option<u64> {
+        let patience: u64 = PATIENCE.as_nanos().try_into().unwrap_or(u64::MAX);
+        let until = match self.since.get(&child) {
+            Some(&(since, _)) => since.saturating_add(patience),
+            None => now.saturating_add(patience),
+        };
+        (now < until).then_some(until)
+    }
+
     /// Whether a wake-up at `until`, the end of a wait for an abler peer on `child`, is still
     /// to be asked for (true once per instant).
     pub fn wake_for_patience(&mut self, child: usize, until: u64) -> bool {

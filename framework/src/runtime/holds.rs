@@ -150,6 +150,13 @@ pub(crate) struct HoldEntry {
 /// agents able to do it, as the team perceived it before the start.
 pub(crate) type Needs = HashMap<NodeId, Vec<(NodeId, BTreeSet<AgentIx>)>>;
 
+/// For each leaf of a hold's action and each hold, when its behaviour weighs outcomes: the
+/// agents likely to carry it out (a chance of at least [`CONFIDENT`]), as the team perceived it
+/// before the start.
+///
+/// [`CONFIDENT`]: super::ability::CONFIDENT
+pub(crate) type Sure = HashMap<NodeId, BTreeSet<AgentIx>>;
+
 /// How the holds of one tree relate, the same for every agent.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct HoldPlan {
@@ -165,6 +172,10 @@ pub(crate) struct HoldPlan {
     pub depth: usize,
     /// What each hold's action needs.
     pub needs: Needs,
+    /// Who is likely to succeed at each leaf that weighs outcomes: a hold is left to a teammate
+    /// when its taker is the last likely one for a leaf of its action (see
+    /// [`HoldBook::leave_to_teammate`]).
+    pub sure: Sure,
     /// Each hold's fewest able agents over the leaves of its action, from `needs` (worked out
     /// on first use, once `needs` is filled in).
     width: OnceLock<HashMap<NodeId, usize>>,
@@ -383,6 +394,55 @@ impl HoldBook {
         })
     }
 
+    /// Whether this agent should leave `hold` to a teammate for a while, though it may take it:
+    ///
+    /// - holding, it would leave some unfinished leaf of the action with nobody likely to do
+    ///   it well (every agent likely to succeed at it would be holding: this one, or the holder
+    ///   of an enclosing hold, or absent), so a less able agent would try it and might use its
+    ///   attempts; and
+    /// - some other living agent, not holding an enclosing hold, is likely to succeed at the
+    ///   hold itself and would leave no leaf of the action so: it should hold instead.
+    ///
+    /// That teammate is never asked to leave the hold in its turn (its own answer is no), so
+    /// the hold is always taken. Who asks this waits a bounded time (the goal node's patience
+    /// for abler teammates): the teammate may be busy for long, or fail the hold.
+    pub fn leave_to_teammate(&self, hold: NodeId) -> bool {
+        let plan = &self.plan;
+        let (Some(needs), Some(holders)) = (plan.needs.get(&hold), plan.sure.get(&hold)) else {
+            return false;
+        };
+        let st = self.state();
+        let mut enclosing: BTreeSet<AgentIx> = st.absent.clone();
+        for outer in plan.enclosing.get(&hold).into_iter().flatten() {
+            if let Some(e) = st.entries.get(outer) {
+                enclosing.extend(e.agents.iter().copied());
+            }
+        }
+        // Whether `who` holding leaves a leaf with nobody able (`able`) or nobody likely
+        // (`sure`) to do it.
+        let strands = |who: AgentIx, likely: bool| {
+            needs.iter().any(|(leaf, able)| {
+                if st.done.contains(leaf) {
+                    return false;
+                }
+                let left = |set: &BTreeSet<AgentIx>| {
+                    set.iter().all(|a| *a == who || enclosing.contains(a))
+                };
+                if likely {
+                    plan.sure
+                        .get(leaf)
+                        .is_some_and(|s| !s.is_empty() && left(s))
+                } else {
+                    left(able)
+                }
+            })
+        };
+        strands(self.me, true)
+            && holders.iter().any(|&y| {
+                y != self.me && !enclosing.contains(&y) && !strands(y, false) && !strands(y, true)
+            })
+    }
+
     /// Whether this agent's own claim on a hold conflicting with `hold` beats a peer's claim
     /// stamped `stamp` (it is earlier, or already being carried out).
     pub fn beats(&self, hold: NodeId, stamp: &Stamp) -> bool {
@@ -506,6 +566,49 @@ mod tests {
         // Two die: four left, two slots; c shares a's again.
         assert!(book6.set_present(AgentIx(4), false) && book6.set_present(AgentIx(5), false));
         assert!(book6.blocked(c));
+    }
+
+    #[test]
+    fn the_last_agent_likely_to_do_the_action_leaves_the_hold_to_a_teammate() {
+        // (WHILE (HOLD a) (WHILE (PLACE x) (HOLD b))) with three agents: 0 holds a; 1 and 2
+        // can place x, but only 2 is likely to succeed; both are likely to hold b.
+        let (tree, mut p) = holds_of("(WHILE (HOLD a) (WHILE (PLACE x) (HOLD b)))");
+        let (a, x, b) = (id(&tree, &[0]), id(&tree, &[1, 0]), id(&tree, &[1, 1]));
+        let all: BTreeSet<AgentIx> = team(3).into_iter().collect();
+        p.needs
+            .insert(b, vec![(x, [AgentIx(1), AgentIx(2)].into())]);
+        p.needs.insert(
+            a,
+            vec![(x, [AgentIx(1), AgentIx(2)].into()), (b, all.clone())],
+        );
+        p.sure.insert(x, [AgentIx(2)].into());
+        p.sure.insert(b, [AgentIx(1), AgentIx(2)].into());
+        let p = std::sync::Arc::new(p);
+        let book = |me: u16| {
+            let book = HoldBook::new(AgentIx(me), p.clone(), team(3));
+            book.set_live(&team(3));
+            book.sync(a, claimed_by(0, None));
+            book
+        };
+        assert!(book(2).leave_to_teammate(b), "2 is the one to place x");
+        assert!(
+            !book(1).leave_to_teammate(b),
+            "1 holds instead: nobody asks it to leave"
+        );
+        // Neither is blocked outright: either may hold if the other cannot.
+        assert!(!book(2).blocked(b) && !book(1).blocked(b));
+        // If 1 is not likely to hold b either, 2 takes it after all.
+        let mut q = (*p).clone();
+        q.sure.insert(b, [AgentIx(2)].into());
+        let q = std::sync::Arc::new(q);
+        let alone = HoldBook::new(AgentIx(2), q, team(3));
+        alone.set_live(&team(3));
+        alone.sync(a, claimed_by(0, None));
+        assert!(!alone.leave_to_teammate(b));
+        // Once x is done, nothing is left for 2 to do: it holds.
+        let done = book(2);
+        done.leaf_done(x);
+        assert!(!done.leave_to_teammate(b));
     }
 
     #[test]

@@ -6,7 +6,7 @@ use super::behaviour::BoxFuture;
 use super::behaviour::{BehaviourBook, Body};
 use super::context::{AgentContext, AgentSlot, PanicDice};
 use super::gateway::{Gateway, LinkStats};
-use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook, Needs};
+use super::holds::{self, kept_hold, kept_holds, while_depth, HoldBook, Needs, Sure};
 use super::node::plan::TreePlan;
 use super::protocol::AgentIx;
 use super::record::{Clock, Listener, Recorder};
@@ -333,7 +333,7 @@ impl Team {
 
     /// [`Team::check`], giving back what each hold's action needs (a run's hold admission
     /// reads it too, so it is worked out once).
-    fn checked(&self, tree: &Tree) -> Result<Needs, RunError> {
+    fn checked(&self, tree: &Tree) -> Result<(Needs, Sure), RunError> {
         // First, before anything walks the tree: its size and depth are bounded.
         crate::task::check(tree)?;
         if self.members.is_empty() {
@@ -344,7 +344,7 @@ impl Team {
                 return Err(RunError::DuplicateName(m.name.clone()));
             }
         }
-        let needs = self.hold_needs(tree);
+        let (needs, sure) = self.hold_needs(tree);
         let excluded = self.hold_exclusions(&needs);
         let ids: HashMap<Path, NodeId> = tree
             .nodes()
@@ -393,7 +393,7 @@ impl Team {
                 }
             }
         }
-        Ok(needs)
+        Ok((needs, sure))
     }
 
     /// Each slot of hold admission holds one chain of nested WHILEs and keeps one arm to work
@@ -432,10 +432,11 @@ impl Team {
     }
 
     /// For each hold a WHILE keeps: the leaves of its action, each with the members able to
-    /// do it (by their potential now, before the start).
-    fn hold_needs(&self, tree: &Tree) -> Needs {
+    /// do it (by their potential now, before the start); and for those leaves and the holds,
+    /// the members likely to succeed.
+    fn hold_needs(&self, tree: &Tree) -> (Needs, Sure) {
         let kept = kept_holds(tree, &self.rules, &self.behaviours);
-        let mut out = Needs::new();
+        let mut out = (Needs::new(), Sure::new());
         if kept.is_empty() {
             return out;
         }
@@ -470,10 +471,38 @@ impl Team {
                         .collect()
                 });
                 needs.push((NodeId(id as u32), agents.clone()));
+                self.note_sure(id, leaf, &mut out.1);
             }
-            out.insert(NodeId(hold as u32), needs);
+            if let Some(leaf) = nodes[hold].1.as_leaf() {
+                self.note_sure(hold, leaf, &mut out.1);
+            }
+            out.0.insert(NodeId(hold as u32), needs);
         }
         out
+    }
+
+    /// Notes in `sure` who is likely to carry out `leaf` (node `id`), if its behaviour weighs
+    /// outcomes: able to, with a chance of at least [`CONFIDENT`](super::ability::CONFIDENT).
+    fn note_sure(&self, id: usize, leaf: &crate::task::Leaf, sure: &mut Sure) {
+        let key = NodeId(id as u32);
+        if sure.contains_key(&key) {
+            return;
+        }
+        let behaviour = self.behaviours.for_leaf(leaf);
+        let mut likely = std::collections::BTreeSet::new();
+        for (m, member) in self.members.iter().enumerate() {
+            let body = member.body.as_ref();
+            match behaviour.ability(leaf, body) {
+                None => return,
+                Some(c)
+                    if c >= super::ability::CONFIDENT && behaviour.potential(leaf, body) > 0.0 =>
+                {
+                    likely.insert(AgentIx(m as u16));
+                }
+                Some(_) => {}
+            }
+        }
+        sure.insert(key, likely);
     }
 
     fn check_while(
@@ -553,7 +582,7 @@ impl Team {
     /// living agent can make progress any more (see [`RunReport::stall`]), or at the time
     /// limit.
     pub async fn run(&self, tree: &Tree) -> Result<RunReport, RunError> {
-        let needs = self.checked(tree)?;
+        let (needs, sure) = self.checked(tree)?;
         let n = self.members.len();
         let mut schedule = Schedule::default();
         for (name, at) in &self.kills {
@@ -596,6 +625,7 @@ impl Team {
         let kept = kept_holds(tree, &self.rules, &self.behaviours);
         let mut holds_plan = holds::plan(tree, |path, _| kept.contains(path));
         holds_plan.needs = needs;
+        holds_plan.sure = sure;
         let holds_plan = Arc::new(holds_plan);
         let max_delay = self.delays.map_or(Duration::ZERO, |d| d.max);
         let rto = self.rto.unwrap_or_else(|| {

@@ -439,6 +439,16 @@ impl Node<'_> {
                 // an able peer.
                 if let Some(mine) = ability {
                     let now = out.ctx.recorder.now_nanos();
+                    // A hold whose taker is the last one likely to do a leaf of its action
+                    // well is left to a teammate who can hold instead, for a while.
+                    if out.ctx.holds.leave_to_teammate(leaf.id) {
+                        if let Some(until) = g.tally.abilities.patience(i, now) {
+                            if g.tally.abilities.wake_for_patience(i, until) {
+                                wake_at(out, until.saturating_sub(now));
+                            }
+                            continue;
+                        }
+                    }
                     let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
                     match g.tally.abilities.defer(i, mine, live, now) {
                         Defer::No => {}
