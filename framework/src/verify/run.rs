@@ -15,7 +15,7 @@
 //!   end.
 //! - A `dead` line ends every attempt its agent has open as [`Outcome::Died`]; the agent is
 //!   dead from then on (rule (f) asks nothing more of it). A peer's `done` for a leaf with no
-//!   execution to back it is backed by a died attempt ending no later: the dead agent carried
+//!   execution to back it is backed by the last died attempt ending no later: the dead agent carried
 //!   the leaf out and died before telling (its teammates saw it done in the world), and that
 //!   attempt counts as the leaf's execution.
 //!
@@ -318,11 +318,17 @@ impl<'a> Run<'a> {
             if backed {
                 continue;
             }
-            // A dead agent's attempt that its teammates found carried out in the world.
-            let died = self.by_leaf[leaf].iter().copied().find(|&a| {
-                let r = &self.attempts[a];
-                r.outcome == Outcome::Died && ends_by(r)
-            });
+            // A dead agent's attempt that its teammates found carried out in the world: the
+            // last one to end before this `done` (an earlier one's end was heard of then, and
+            // the leaf was taken up again after it).
+            let died = self.by_leaf[leaf]
+                .iter()
+                .copied()
+                .filter(|&a| {
+                    let r = &self.attempts[a];
+                    r.outcome == Outcome::Died && ends_by(r)
+                })
+                .max_by_key(|&a| self.attempts[a].end_key());
             match died {
                 Some(a) => self.attempts[a].outcome = Outcome::Done,
                 None => found.push(Violation::UnfoundedDone {

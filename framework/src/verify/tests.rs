@@ -800,3 +800,25 @@ fn a_named_team_member_that_logged_nothing_never_learned() {
     );
     assert_eq!(v.summary.agents, vec!["r1", "r2"]);
 }
+
+/// Two holders die one after the other; the second had held to the end of the action, and its
+/// teammates take its hold as done. Their `done` is backed by the second holder's attempt, not
+/// the first's: the first died mid-action, and the action attempt under way then is covered.
+#[test]
+fn a_peer_done_is_backed_by_the_last_dead_attempt_before_it() {
+    let agents = ["robot1", "robot2", "robot3"];
+    let mut r = Run::new("(WHILE (HOLD o1) (PLACE o2))", &agents);
+    let dead = || EventKind::Dead {
+        reason: "killed".into(),
+    };
+    r.state(0.0, "robot1", &[0], NodeState::Working);
+    r.state(1.0, "robot2", &[1], NodeState::Working);
+    r.push(2.0, "robot1", &[], dead());
+    r.state(2.0, "robot2", &[1], NodeState::Inactive);
+    r.state(2.5, "robot3", &[0], NodeState::Working);
+    r.does("robot2", &[1], 3.0, 5.0);
+    r.push(6.0, "robot3", &[], dead());
+    r.state(6.0, "robot2", &[0], NodeState::Done);
+    let v = r.check();
+    assert!(v.is_ok(), "{v}");
+}
