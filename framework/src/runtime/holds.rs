@@ -81,6 +81,18 @@
 //! mid-action (a knocked object rolling out of every free agent's reach): the action then waits
 //! for a holder, and the hold cannot be dropped without breaking the WHILE.
 //!
+//! # Who holds: not the agent the action needs most
+//!
+//! Abilities are not all alike: an agent may be able to do a leaf but likely to fail it (a
+//! poor grasp). Before the start the team also notes who is *likely* to succeed at each leaf of
+//! each hold's action and at each hold (a chance of at least
+//! [`CONFIDENT`](super::ability::CONFIDENT), [`HoldPlan::sure`]). An agent about to take a
+//! hold that would leave some unfinished leaf of the action with nobody likely to do it
+//! (every likely agent holding or absent) leaves the hold, for at most the goal node's
+//! patience, to a living teammate likely to hold it that would strand nothing so
+//! ([`HoldBook::leave_to_teammate`]). That teammate's own answer is no, so the hold is always
+//! taken: this only chooses who.
+//!
 //! # Deaths
 //!
 //! Counting costs fault tolerance: the `S` spare arms are counted among the living when a hold
