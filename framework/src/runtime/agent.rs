@@ -331,6 +331,10 @@ impl Actor for AgentActor {
             core.tell(NodeId(0), NodeMsg::Activation(true));
             super::human::start_observer(&mut core.observer_task, &state.ctx);
         }
+        // Peers' messages go straight to the nodes from now on, after what this start told
+        // them (a restarted node's resync first).
+        let nodes = core.nodes.iter().map(|n| n.actor.clone()).collect();
+        state.ctx.agent.set_nodes(nodes);
         Ok(())
     }
 
@@ -341,6 +345,7 @@ impl Actor for AgentActor {
     ) -> Result<(), ActorProcessingErr> {
         // The node actors go with the agent's actor (a next incarnation spawns new ones over
         // their cells); a behaviour under way carries on unless the team stops it.
+        state.ctx.agent.clear_nodes();
         lock_agent(&state.cell).stop_actors(false);
         Ok(())
     }
@@ -469,25 +474,15 @@ impl Actor for AgentActor {
                     let _ = state.team.cast(TeamMsg::RootDone(ctx.ix));
                 }
             }
-            AgentMsg::Peer(env) => {
-                core.tell(
-                    env.node,
-                    NodeMsg::Peer {
-                        from: env.from,
-                        msg: env.msg,
-                    },
-                );
-            }
             AgentMsg::PeerGone(peer) => {
+                // The gateway tells the nodes itself, in order with the peer's messages.
                 ctx.holds.set_present(peer, false);
-                core.tell_all(|| NodeMsg::PeerGone(peer));
                 if core.arm == Arm::Idle {
                     core.decide();
                 }
             }
             AgentMsg::PeerJoined(peer) => {
                 ctx.holds.set_present(peer, true);
-                core.tell_all(|| NodeMsg::PeerJoined(peer));
                 // A larger team may admit a hold that was waiting (more slots): decide again.
                 if core.arm == Arm::Idle {
                     core.decide();
@@ -496,6 +491,18 @@ impl Actor for AgentActor {
             AgentMsg::Sighting(sighting) => sighted(&mut core, &ctx, sighting),
             AgentMsg::Collision { leaf, with } => {
                 collision(&core, &ctx, leaf, with);
+            }
+            AgentMsg::Interrupted { leaf } => {
+                if core.arm == (Arm::Working { leaf }) && !core.held {
+                    tracing::info!(agent = %ctx.name, node = %ctx.plan.node(leaf).path, "work interrupted: its leaf was deactivated");
+                    if let Some(t) = core.task.take() {
+                        t.abort();
+                    }
+                    ctx.body.halt();
+                    // The leaf is free again at once (tried again, not failed); the arm decides
+                    // again once withdrawn.
+                    stand_down(&mut core, &ctx, leaf, LeafMsg::Retry);
+                }
             }
             AgentMsg::CollisionSettled { leaf, keep } => {
                 collision_settled(&mut core, &ctx, leaf, keep);
@@ -692,6 +699,7 @@ async fn restart_node(
     let mut core = lock_agent(&state.cell);
     core.by_actor.insert(actor.get_id(), id);
     core.nodes[id.0 as usize].actor = Some(actor.clone());
+    ctx.agent.set_node(id, actor.clone());
     // The node's own references come from the agent's table, not from what it last heard: a
     // neighbour's `Rewire` may have died in the failed mailbox.
     {
@@ -885,11 +893,17 @@ fn collision_settled(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId
 /// The agent stops its attempt at `leaf` (its behaviour already stopped): nothing held, nothing
 /// left to report, the leaf's contest given up, and the arm withdrawn (`Withdrawn` when back).
 fn let_go(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId) {
+    stand_down(core, ctx, leaf, LeafMsg::Contest { keep: false });
+}
+
+/// The agent stops its attempt at `leaf` (its behaviour already stopped): nothing held, nothing
+/// left to report, the leaf told `tell`, and the arm withdrawn (`Withdrawn` when back).
+fn stand_down(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, tell: LeafMsg) {
     core.held = false;
     core.release = None;
     core.unreported_end = None;
     core.unreported_hold = None;
-    core.tell(leaf, NodeMsg::Leaf(LeafMsg::Contest { keep: false }));
+    core.tell(leaf, NodeMsg::Leaf(tell));
     let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
     tokio::spawn(async move {
         body.withdraw().await;

@@ -1,7 +1,7 @@
 //! An agent's gateway: the one path between its nodes and its peers'.
 //!
 //! ```text
-//!  node ──send──> gateway ──Frame::Data──> transport ──> peer's gateway ──> peer's agent ──> node
+//!  node ──send──> gateway ──Frame::Data──> transport ──> peer's gateway ──> peer's node
 //!                    ^                                        │
 //!                    └──────────────── Frame::Ack ────────────┘
 //! ```
@@ -206,7 +206,7 @@ impl Inbox for Gateway {
                     // Not acknowledged, so resent: frames from a peer not alive, and frames
                     // that come before this agent's actor is there to hear them (a peer in
                     // another process may start talking a moment before this one is up).
-                    if links.stopped || !links.live.contains(&from) || !self.agent.is_set() {
+                    if links.stopped || !links.live.contains(&from) || !self.agent.ready() {
                         return;
                     }
                     let link = links.inn.entry(from).or_default();
@@ -238,7 +238,7 @@ impl Inbox for Gateway {
                     },
                 );
                 for envelope in deliver {
-                    self.agent.tell(AgentMsg::Peer(envelope));
+                    self.agent.deliver(envelope);
                 }
             }
         }
@@ -265,11 +265,15 @@ impl Inbox for Gateway {
             links.out.remove(&peer);
             links.inn.remove(&peer);
         }
+        // The agent first (its hold book), then every node, straight, as its messages go:
+        // a node hears of a death after the dead peer's last message, and of an arrival
+        // before the newcomer's first.
         self.agent.tell(if alive {
             AgentMsg::PeerJoined(peer)
         } else {
             AgentMsg::PeerGone(peer)
         });
+        self.agent.presence(peer, alive);
     }
 }
 
@@ -319,20 +323,24 @@ mod tests {
         fn attach(&self, _: AgentIx, _: Arc<dyn Inbox>) {}
     }
 
-    /// An agent that hears everything and does nothing.
-    struct Deaf;
+    /// An agent (or a node) that hears everything and does nothing.
+    struct Deaf<M>(std::marker::PhantomData<fn() -> M>);
 
-    impl ractor::Actor for Deaf {
-        type Msg = AgentMsg;
+    impl<M: ractor::Message> ractor::Actor for Deaf<M> {
+        type Msg = M;
         type State = ();
         type Arguments = ();
         async fn pre_start(
             &self,
-            _: ractor::ActorRef<AgentMsg>,
+            _: ractor::ActorRef<M>,
             _: (),
         ) -> Result<(), ractor::ActorProcessingErr> {
             Ok(())
         }
+    }
+
+    fn deaf<M: ractor::Message>() -> Deaf<M> {
+        Deaf(std::marker::PhantomData)
     }
 
     fn claim(from: u16, seq: u64) -> Frame {
@@ -363,8 +371,17 @@ mod tests {
         // Before the agent is there, a frame is not acknowledged (its sender resends it).
         gw.frame(claim(1, 0));
         assert!(wire.0.lock().unwrap().is_empty());
-        let (agent, _) = ractor::Actor::spawn(None, Deaf, ()).await.unwrap();
+        // Nor while the agent is there but its nodes are not.
+        let (agent, _) = ractor::Actor::spawn(None, deaf::<AgentMsg>(), ())
+            .await
+            .unwrap();
         slot.set(agent);
+        gw.frame(claim(1, 0));
+        assert!(wire.0.lock().unwrap().is_empty());
+        let (node, _) = ractor::Actor::spawn(None, deaf::<crate::runtime::protocol::NodeMsg>(), ())
+            .await
+            .unwrap();
+        slot.set_nodes(vec![None, None, None, Some(node)]);
         gw.send(
             AgentIx(1),
             PeerEnvelope {

@@ -332,8 +332,6 @@ pub enum AgentMsg {
     },
     /// The root node is done on this agent.
     RootDone,
-    /// A message from a peer agent, for one of this agent's nodes.
-    Peer(PeerEnvelope),
     /// From the gateway: this peer died or left the team.
     PeerGone(AgentIx),
     /// From the gateway: this peer joined the team.
@@ -354,7 +352,13 @@ pub enum AgentMsg {
         /// Whether this agent goes on.
         keep: bool,
     },
-    /// The arm, stopped after a collision, has withdrawn from `leaf`'s object.
+    /// `leaf`, at work, was deactivated (its WHILE lost its holder): the behaviour stops and
+    /// the arm withdraws; the leaf is free again for when its WHILE holds again.
+    Interrupted {
+        /// The leaf.
+        leaf: NodeId,
+    },
+    /// The arm, stopped (after a collision, or interrupted), has withdrawn from `leaf`'s object.
     Withdrawn {
         /// The leaf.
         leaf: NodeId,

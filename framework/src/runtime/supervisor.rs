@@ -282,6 +282,7 @@ impl Actor for TeamActor {
                 tracing::warn!(agent = %ctx.name, %error, "agent failed; restarting it with its state");
                 ctx.recorder
                     .record(&ctx.name, &Path::root(), EventKind::AgentRestarted);
+                ctx.agent.clear_nodes();
                 lock_agent(&run.member.cell).stop_actors(false);
                 state.start(&myself, ix, false).await?;
             } else {

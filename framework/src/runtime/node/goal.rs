@@ -148,8 +148,12 @@ impl GoalState {
         }
         self.sent[i] = on;
         self.tally.fresh[i] = on && self.status[i] == ChildStatus::default();
-        if let Some(c) = &self.children[i] {
-            let _ = c.cast(NodeMsg::Activation(on));
+        // A child done has nothing left to stop: its deactivation is not sent (on a big AND
+        // that is one message per leaf per agent).
+        if on || !self.status[i].done {
+            if let Some(c) = &self.children[i] {
+                let _ = c.cast(NodeMsg::Activation(on));
+            }
         }
         true
     }
@@ -325,11 +329,14 @@ impl Node<'_> {
         };
         let release = !g.released && rule.release_holds(&view);
         let pending = std::mem::take(&mut g.tally.pending);
+        // Whether a child was activated: the agent is woken once for all of them (a child
+        // activated by its parent does not wake it itself).
+        let mut activated = false;
         if independent && g.done == was_done {
             for &i in &pending {
                 g.tally.marked[i] = false;
                 let on = active && !g.done && !g.status[i].done;
-                g.activate(i, on);
+                activated |= g.activate(i, on) && on;
                 g.relist(i, &leaves[i], holds[i], out);
             }
         } else {
@@ -339,6 +346,7 @@ impl Node<'_> {
             }
             for (i, &on) in want.iter().enumerate() {
                 let changed = g.activate(i, on);
+                activated |= changed && on;
                 if changed || g.tally.marked[i] {
                     g.tally.marked[i] = false;
                     g.relist(i, &leaves[i], holds[i], out);
@@ -358,6 +366,9 @@ impl Node<'_> {
                     }
                 }
             }
+        }
+        if activated {
+            out.wake();
         }
     }
 

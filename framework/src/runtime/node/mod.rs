@@ -48,8 +48,14 @@ pub(crate) struct NodeCore {
     pub active: bool,
     /// The state last recorded in the trace.
     pub shown: Option<NodeState>,
-    /// The status last sent to the parent.
+    /// The status last sent to the parent (or that the parent assumes: see `guessed`).
     pub reported: Option<ChildStatus>,
+    /// Whether the parent has ever had a status from this node, or assumed one. The first
+    /// activation of a node that never reported finds the parent with the default status and
+    /// nothing from this node on its way, so the parent's assumption (a leaf free to take, a
+    /// goal with nothing to tell) is known exactly and need not be confirmed by a message:
+    /// at the start of a run that spares one status per node per agent.
+    pub guessed: bool,
     /// Peers asked for a snapshot ([`PeerMsg::SyncRequest`]) that have not answered yet: if
     /// one dies first, what it knew of this node is lost, and the world is asked instead.
     pub unsynced: BTreeSet<AgentIx>,
@@ -80,6 +86,7 @@ impl NodeCore {
             active: false,
             shown: None,
             reported: None,
+            guessed: false,
             unsynced: BTreeSet::new(),
             ask_world: false,
             role,
@@ -239,8 +246,33 @@ impl Node<'_> {
             NodeMsg::Activation(active) => {
                 if self.core.active != active {
                     self.core.active = active;
+                    if active && !self.core.guessed && self.core.parent.is_some() {
+                        self.core.reported = Some(match &self.core.role {
+                            RoleState::Leaf(_) => ChildStatus {
+                                available: true,
+                                ..ChildStatus::default()
+                            },
+                            RoleState::Goal(_) => ChildStatus::default(),
+                        });
+                    }
+                    self.core.guessed = true;
+                    // A robot's leaf at work that is deactivated (its WHILE lost its holder)
+                    // must not go on: the action would be done with nothing held.
+                    if !active && self.out.ctx.human.is_none() {
+                        if let RoleState::Leaf(l) = &self.core.role {
+                            if matches!(l.claim, leaf::Claim::Working { .. }) {
+                                self.out.tell_agent(AgentMsg::Interrupted {
+                                    leaf: self.out.plan.id,
+                                });
+                            }
+                        }
+                    }
                     self.update();
-                    self.out.wake();
+                    // A node activated by its parent was woken for by the parent, once for all
+                    // its children activated at once.
+                    if !active || self.core.parent.is_none() {
+                        self.out.wake();
+                    }
                 }
             }
             NodeMsg::Bid { round } => match &self.core.role {
@@ -311,6 +343,7 @@ impl Node<'_> {
             return;
         }
         self.core.reported = Some(status);
+        self.core.guessed = true;
         match &self.core.parent {
             Some(parent) => {
                 let _ = parent.cast(NodeMsg::Goal(super::protocol::GoalMsg::Status {

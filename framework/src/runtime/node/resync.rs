@@ -8,7 +8,8 @@
 //! - **A peer died** ([`Node::peer_gone`]): its claims, holds and proposals are forgotten and
 //!   no ballot waits for it. If it was on this leaf and the world shows the leaf carried out
 //!   ([`Behaviour::achieved`](crate::runtime::Behaviour::achieved)), the leaf is done: it
-//!   finished, and died before its teammates all heard.
+//!   finished, and died before its teammates all heard. So is a hold it was on whose WHILE's
+//!   action is done: it held to the end.
 //! - **A peer joined** ([`Node::peer_joined`]): every ballot still open asks it too.
 
 use super::leaf::Claim;
@@ -195,7 +196,15 @@ impl Node<'_> {
                     }
                     Claim::Working { .. } | Claim::Holding { .. } => false,
                 };
-                if may_have_done && !l.done && l.peer_claims.is_empty() && world_shows_done(out) {
+                // A hold whose WHILE's action is done here has served its purpose: the dead
+                // peer held it to the end (it died releasing it, or before its teammates heard
+                // it had), and holding it again would do it twice.
+                let served = l.release_requested && (was_on_it || was_holding);
+                if may_have_done
+                    && !l.done
+                    && l.peer_claims.is_empty()
+                    && (served || world_shows_done(out))
+                {
                     tracing::info!(node = %out.plan.path, agent = %out.ctx.name, "a dead peer's leaf is done in the world");
                     if matches!(l.claim, Claim::Claiming { .. }) {
                         // The claim settles as lost below: the leaf is done.
