@@ -81,6 +81,9 @@ pub(crate) struct AgentCore {
     /// The last behaviour that ended, and how: repeated to its leaf if the leaf's actor fails
     /// before it hears.
     ended: Option<(NodeId, Outcome)>,
+    /// The last leaf whose work was stopped to be tried again (interrupted): repeated to it
+    /// if its actor fails before it hears.
+    retried: Option<NodeId>,
     /// Written by the running behaviour before it tells the agent, so an end or a hold told
     /// while the agent's actor was down is not lost.
     unreported_end: Option<(NodeId, Outcome)>,
@@ -131,6 +134,7 @@ impl AgentCore {
             release: None,
             held: false,
             ended: None,
+            retried: None,
             unreported_end: None,
             unreported_hold: None,
             task: None,
@@ -633,6 +637,7 @@ fn perform_with(
     let leaf_data = plan_leaf(ctx, leaf);
     core.arm = Arm::Working { leaf };
     core.held = false;
+    core.retried = None;
     core.unreported_end = None;
     core.unreported_hold = None;
     let (tx, rx) = watch::channel(false);
@@ -738,7 +743,11 @@ async fn restart_node(
     }
     // What this agent told the leaf may have died with its mailbox: say it again (both
     // messages are ignored by a leaf that already knows).
-    if core.arm == (Arm::Working { leaf: id }) {
+    if core.retried == Some(id) {
+        // Its work was stopped to be tried again (the arm may still be withdrawing): a leaf
+        // still at work in its kept state goes free.
+        let _ = actor.cast(NodeMsg::Leaf(LeafMsg::Retry));
+    } else if core.arm == (Arm::Working { leaf: id }) {
         if core.held {
             let _ = actor.cast(NodeMsg::Leaf(LeafMsg::HoldStarted));
         }
@@ -903,6 +912,9 @@ fn stand_down(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, tell:
     core.release = None;
     core.unreported_end = None;
     core.unreported_hold = None;
+    if matches!(tell, LeafMsg::Retry) {
+        core.retried = Some(leaf);
+    }
     core.tell(leaf, NodeMsg::Leaf(tell));
     let (body, slot) = (ctx.body.clone(), ctx.agent.clone());
     tokio::spawn(async move {
