@@ -168,7 +168,6 @@ mod with_speech {
     }
 
     #[test]
-    #[ignore = "not met yet: the cut audio is heard sure as `place the cup on the tray` (the rival check swaps verbs, not objects; README, Speech)"]
     fn a_cut_sentence_is_not_acted_on() {
         let dir = scratch("cut");
         // The last word cut off: whatever is heard, the tree of another sentence is not printed.
@@ -181,38 +180,40 @@ mod with_speech {
         if out.status.success() {
             panic!("a cut sentence was acted on: {}", text(&out.stdout));
         }
-        assert!(
-            text(&out.stderr).contains("unsure"),
-            "{}",
-            text(&out.stderr)
-        );
+        let err = text(&out.stderr);
+        assert!(err.contains("unsure"), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        // Cut anywhere in its last word, the sentence is not acted on either.
+        for share in [0.6, 0.7, 0.8] {
+            let mut audio = render("place the cup on the table", "en-us", 150, 50).unwrap();
+            let keep = (audio.samples.len() as f64 * share) as usize;
+            audio.samples.truncate(keep);
+            std::fs::write(&cut, to_wav(&audio)).unwrap();
+            let out = grove(&["parse", "--audio", cut.to_str().unwrap()], &dir);
+            assert!(
+                !out.status.success(),
+                "cut at {share}: acted on {}",
+                text(&out.stdout)
+            );
+        }
 
         let e = grove(&["parse", "--audio", "/nonexistent/a.wav"], &dir);
         assert!(text(&e.stderr).contains("/nonexistent/a.wav"));
     }
 
-    #[test]
-    #[ignore = "not met yet: the recipe name `breakfast` said alone is heard as `blue blue` (asked back, so the name is never had; README, Speech)"]
-    fn a_recipe_is_taught_by_voice() {
-        let dir = scratch("teach");
-        let lines = [
-            "make recipe",
-            "breakfast",
-            "place the bread on the tray",
-            "place the apple",
-            "store recipe",
-            "breakfast",
-        ];
+    /// Teaches by voice with WAV files in turn, writing the robot's lines into `dir/spoken`;
+    /// the transcript.
+    fn teach_by_voice(dir: &Path, lines: &[&str]) -> String {
         let mut args: Vec<String> = vec!["teach".into(), "--speech".into()];
         for (i, line) in lines.iter().enumerate() {
-            let wav = say(&dir, &format!("h{i}"), line, "en-us");
+            let wav = say(dir, &format!("h{i}"), line, "en-us");
             args.push("--audio".into());
             args.push(wav.display().to_string());
         }
         args.push("--speak-to".into());
         args.push(dir.join("spoken").display().to_string());
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let out = grove(&args, &dir);
+        let out = grove(&args, dir);
         let transcript = text(&out.stdout);
         assert!(
             out.status.success(),
@@ -220,22 +221,94 @@ mod with_speech {
             transcript,
             text(&out.stderr)
         );
-        for line in lines {
-            assert!(
-                transcript.contains(&format!("H: {line}\n")),
-                "{line}:\n{transcript}"
-            );
-        }
+        transcript
+    }
+
+    /// What the person was heard to say, in order (`H: …` lines).
+    fn heard(transcript: &str) -> Vec<&str> {
+        transcript
+            .lines()
+            .filter_map(|l| l.strip_prefix("H: "))
+            .collect()
+    }
+
+    /// A recipe taught by voice. Its name, said alone, is asked back before it is used (a name
+    /// alone has no sentence to hold the recognizer to it): `breakfast` is misheard (espeak-ng's
+    /// `breakfast` fits `bread` or `blue cup` better in this model, README "Speech"), so the
+    /// person says no and names it again, `tea time`, which is heard and confirmed. The
+    /// stored task is then run by its name, confirmed the same way.
+    #[test]
+    fn a_recipe_is_taught_by_voice() {
+        let dir = scratch("teach");
+        let transcript = teach_by_voice(
+            &dir,
+            &[
+                "make recipe",
+                "breakfast",
+                "no",
+                "tea time",
+                "yes",
+                "place the bread on the tray",
+                "place the apple",
+                "store recipe",
+                "tea time",
+                "yes",
+            ],
+        );
+        assert_eq!(
+            heard(&transcript),
+            [
+                "make recipe",
+                "(yes)",
+                "tea time",
+                "place the bread on the tray",
+                "place the apple",
+                "store recipe",
+                "(yes)",
+                "tea time"
+            ],
+            "{transcript}"
+        );
+        // Both names were asked back, the right one as heard.
+        let asked: Vec<&str> = transcript
+            .lines()
+            .filter(|l| l.starts_with("R: Did you say "))
+            .collect();
+        assert_eq!(asked.len(), 3, "{transcript}");
+        assert_eq!(asked[1], "R: Did you say tea time?", "{transcript}");
+        assert_eq!(asked[2], "R: Did you say tea time?", "{transcript}");
         let tasks = grove(&["tasks"], &dir);
         assert_eq!(
             text(&tasks.stdout),
-            "breakfast: (THEN (PLACE bread tray on) (PLACE apple))\n",
+            "tea_time: (THEN (PLACE bread tray on) (PLACE apple))\n",
             "{transcript}"
         );
         // Every robot line was spoken, into numbered WAV files.
         let spoken = std::fs::read_dir(dir.join("spoken")).unwrap().count();
         let said = transcript.lines().filter(|l| l.starts_with("R: ")).count();
         assert_eq!(spoken, said, "{transcript}");
+    }
+
+    /// A name said alone is never used unconfirmed: when the person turns the question down,
+    /// no recipe takes the name heard.
+    #[test]
+    fn a_name_turned_down_is_not_used() {
+        let dir = scratch("teach-no");
+        let transcript = teach_by_voice(&dir, &["make recipe", "breakfast", "no"]);
+        assert_eq!(heard(&transcript), ["make recipe"], "{transcript}");
+        let lines: Vec<&str> = transcript.lines().collect();
+        let asked = lines
+            .iter()
+            .position(|l| l.starts_with("R: Did you say "))
+            .unwrap_or_else(|| panic!("the name was not asked back:\n{transcript}"));
+        assert_eq!(lines.get(asked + 1), Some(&"R: Then please say it again."));
+        let tasks = grove(&["tasks"], &dir);
+        assert!(tasks.status.success(), "{}", text(&tasks.stderr));
+        assert!(
+            !text(&tasks.stdout).contains(':'),
+            "{}",
+            text(&tasks.stdout)
+        );
     }
 
     /// `grove run --human speech`: the robot's collision questions are spoken (written as WAV

@@ -103,12 +103,7 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         );
         // Decoded once: a decoder's running cepstral mean makes a second decoding differ.
         let hyp = listener.hypothesis(&audio).expect("decoding");
-        let heard = Heard::judge(
-            &hyp.text,
-            hyp.confidence,
-            listener.grammar(),
-            DEFAULT_THRESHOLD,
-        );
+        let heard = listener.judge(&hyp);
         let same_tree =
             parse_instruction(&hyp.text, &NoTasks).is_ok_and(|spoken| spoken.tree == typed.tree);
         if let Some(lead) = hyp.rival_lead {

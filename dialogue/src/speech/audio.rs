@@ -30,6 +30,12 @@ pub enum AudioError {
     },
 }
 
+/// How loud, as a share of the way from its quietest 30 ms to its loudest, the end of a
+/// sound may be and still count as the end of speech ([`Audio::ends_in_speech`]). Measured on
+/// espeak-ng's sentences cut at 50–95 % of their length (README, "Speech"): cut in a word,
+/// their last 30 ms lay at 9–40 % of the loudest; uncut, at the noise (under 2 %).
+pub const CUT_OFF_SHARE: f32 = 0.08;
+
 /// Mono audio: samples in -1..1 at `rate` Hz.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Audio {
@@ -95,6 +101,23 @@ impl Audio {
     /// Seconds of audio.
     pub fn seconds(&self) -> f64 {
         self.samples.len() as f64 / f64::from(self.rate.max(1))
+    }
+
+    /// Whether the sound stops while someone is still speaking: its last 30 ms are louder
+    /// than its quietest 30 ms by more than [`CUT_OFF_SHARE`] of the way up to its loudest.
+    /// Speech ends in quiet (espeak-ng's trails off into silence; a recording from the
+    /// default input stops after a pause), so a loud end is a recording cut off in a word,
+    /// and its last word may be missing whatever the recognizer made of it.
+    pub fn ends_in_speech(&self) -> bool {
+        let frame = (self.rate as usize * 30 / 1000).max(1);
+        let rms = |c: &[f32]| (c.iter().map(|x| x * x).sum::<f32>() / c.len() as f32).sqrt();
+        let frames: Vec<f32> = self.samples.rchunks_exact(frame).map(rms).collect();
+        let (Some(&last), true) = (frames.first(), frames.len() >= 3) else {
+            return false;
+        };
+        let loudest = frames.iter().copied().fold(0.0, f32::max);
+        let quietest = frames.iter().copied().fold(f32::INFINITY, f32::min);
+        loudest > 2.0 * quietest && last > quietest + CUT_OFF_SHARE * (loudest - quietest)
     }
 
     /// The audio at `rate` Hz: low-pass filtered (windowed sinc) and interpolated.
@@ -229,6 +252,49 @@ mod tests {
                 })
                 .collect(),
         }
+    }
+
+    #[test]
+    fn a_sound_cut_off_in_speech_is_told_from_one_that_trails_off() {
+        // Speech-like: 0.3 s of tone, then quiet with a little noise.
+        let mut speech = tone(16_000, 300.0, 0.3);
+        let mut noise = 0x1234_5678u32;
+        let mut quiet = |n: usize| -> Vec<f32> {
+            (0..n)
+                .map(|_| {
+                    noise ^= noise << 13;
+                    noise ^= noise >> 17;
+                    noise ^= noise << 5;
+                    (noise % 1000) as f32 / 200_000.0 - 0.0025
+                })
+                .collect()
+        };
+        let before = quiet(3200);
+        let after = quiet(3200);
+        speech.samples = before
+            .iter()
+            .chain(&speech.samples)
+            .chain(&after)
+            .copied()
+            .collect();
+        assert!(!speech.ends_in_speech(), "it trails off into quiet");
+        let mut cut = speech.clone();
+        cut.samples.truncate(3200 + 4000);
+        assert!(cut.ends_in_speech(), "it stops in the tone");
+        let silence = Audio {
+            rate: 16_000,
+            samples: vec![0.0; 16_000],
+        };
+        assert!(!silence.ends_in_speech(), "silence has no speech");
+        let short = Audio {
+            rate: 16_000,
+            samples: vec![0.5; 100],
+        };
+        assert!(!short.ends_in_speech(), "too short to tell");
+        assert!(
+            !tone(16_000, 300.0, 0.5).ends_in_speech(),
+            "one loudness throughout"
+        );
     }
 
     #[test]

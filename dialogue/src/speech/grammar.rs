@@ -13,6 +13,9 @@
 //! object      := the thing          target := object | you | me
 //! ```
 //!
+//! Teaching adds yes/no, the recipe commands and a recipe's name said alone:
+//! `name := name-word [name-word] | thing` (`tea time`, `sandwich`).
+//!
 //! Every sentence it generates is one the instruction parser reads (tested), so a heard
 //! sentence becomes the same tree as the typed one.
 
@@ -84,6 +87,11 @@ const TEACHING_COMMANDS: &[&str] = &[
     "list recipes",
 ];
 
+/// The rule of a recipe's name said alone (teaching).
+const NAME_RULE: &str = "name";
+/// The rule of the stored tasks' names.
+const TASK_RULE: &str = "task";
+
 /// A grammar of what may be said, with its JSGF text.
 #[derive(Clone, Debug)]
 pub struct SpokenGrammar {
@@ -110,22 +118,19 @@ impl SpokenGrammar {
                 instruction_rules(vocabulary, &mut rules);
                 let mut alts = vec![Expr::Rule("instruction"), Expr::Rule("yes_no")];
                 alts.extend(TEACHING_COMMANDS.iter().map(|c| Expr::phrase(c)));
-                let mut name_words: Vec<String> = vocabulary.name_words.iter().cloned().collect();
-                name_words.extend(
-                    vocabulary
-                        .objects
-                        .iter()
-                        .flat_map(|o| o.split(' ').map(str::to_string)),
-                );
-                name_words.sort();
-                name_words.dedup();
-                if !name_words.is_empty() {
-                    rules.insert("name_word", Expr::phrases(&name_words));
-                    alts.push(Expr::seq([
-                        Expr::Rule("name_word"),
-                        Expr::opt(Expr::Rule("name_word")),
-                    ]));
+                // A recipe's name: one or two name words (`tea time`), or one whole object
+                // (`sandwich`, `blue cup`). Not any two objects' words: that free loop heard
+                // `breakfast` as `blue blue` and `lunch` as `bar lid` (README, "Speech").
+                let mut names = vec![Expr::Rule("thing")];
+                if !vocabulary.name_words.is_empty() {
+                    rules.insert("name_word", Expr::phrases(&vocabulary.name_words));
+                    names.insert(
+                        0,
+                        Expr::seq([Expr::Rule("name_word"), Expr::opt(Expr::Rule("name_word"))]),
+                    );
                 }
+                rules.insert(NAME_RULE, Expr::Alt(names));
+                alts.push(Expr::Rule(NAME_RULE));
                 rules.insert("utterance", Expr::Alt(alts));
                 "utterance"
             }
@@ -160,6 +165,20 @@ impl SpokenGrammar {
     pub fn accepts(&self, words: &[&str]) -> bool {
         self.ends(&Expr::Rule(self.top), words, 0)
             .contains(&words.len())
+    }
+
+    /// Whether `words` is a name said alone: a recipe's name (`tea time`, `sandwich`) or a
+    /// stored task's name, and nothing else. Such an utterance is confirmed before it is
+    /// used ([`super::Doubt::NameAlone`]): a name alone has no sentence around it to hold the
+    /// recognizer to it (README, "Speech").
+    pub fn is_name_alone(&self, words: &[&str]) -> bool {
+        !words.is_empty()
+            && [NAME_RULE, TASK_RULE].into_iter().any(|rule| {
+                self.rules.contains_key(rule)
+                    && self
+                        .ends(&Expr::Rule(rule), words, 0)
+                        .contains(&words.len())
+            })
     }
 
     /// The whole sentences of the grammar that differ from `words` in one phrase of `rule`
@@ -344,11 +363,11 @@ fn instruction_rules(v: &Vocabulary, rules: &mut BTreeMap<&'static str, Expr>) {
         Expr::opt(Expr::seq([Rule("conjunction"), Rule("later_step")])),
     ])];
     if !v.tasks.is_empty() {
-        rules.insert("task", Expr::phrases(&v.tasks));
-        step.push(Rule("task"));
-        later.push(Rule("task"));
+        rules.insert(TASK_RULE, Expr::phrases(&v.tasks));
+        step.push(Rule(TASK_RULE));
+        later.push(Rule(TASK_RULE));
         first.push(Expr::seq([
-            Rule("task"),
+            Rule(TASK_RULE),
             Expr::opt(Expr::seq([Rule("conjunction"), Rule("step")])),
         ]));
     }
@@ -507,6 +526,44 @@ mod tests {
         ] {
             assert!(teaching.accepts(&s.split(' ').collect::<Vec<_>>()), "{s}");
         }
+    }
+
+    #[test]
+    fn names_alone_are_name_words_or_one_object() {
+        let v = Vocabulary::with_known(&known(), std::iter::empty());
+        let teaching = SpokenGrammar::new(&v, Listening::Teaching);
+        fn w(t: &str) -> Vec<&str> {
+            t.split(' ').collect()
+        }
+        for name in ["tea time", "breakfast", "sandwich", "blue cup", "tidy up"] {
+            assert!(teaching.accepts(&w(name)), "{name}");
+            assert!(teaching.is_name_alone(&w(name)), "{name}");
+        }
+        // Two objects' words are no name (the free loop that heard `breakfast` as them).
+        for not_a_name in ["blue blue", "bar lid", "teapot yellow", "cup cup"] {
+            assert!(!teaching.accepts(&w(not_a_name)), "{not_a_name}");
+            assert!(!teaching.is_name_alone(&w(not_a_name)), "{not_a_name}");
+        }
+        for said in [
+            "place the cup",
+            "make recipe",
+            "yes",
+            "tea time and place the cup",
+        ] {
+            assert!(teaching.accepts(&w(said)), "{said}");
+            assert!(!teaching.is_name_alone(&w(said)), "{said}");
+        }
+        assert!(!teaching.is_name_alone(&[]));
+        // A stored task said alone is a name alone when instructing too; other sentences not.
+        let instruction = SpokenGrammar::new(&v, Listening::Instruction);
+        assert!(instruction.is_name_alone(&w("tea time")));
+        assert!(
+            !instruction.is_name_alone(&w("sandwich")),
+            "no recipe names here"
+        );
+        assert!(!instruction.is_name_alone(&w("place the cup")));
+        let none = SpokenGrammar::new(&Vocabulary::default(), Listening::Instruction);
+        assert!(!none.is_name_alone(&w("tea time")), "no stored task");
     }
 
     #[test]

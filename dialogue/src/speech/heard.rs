@@ -15,6 +15,14 @@ pub enum Doubt {
     Incomplete,
     /// The recognizer's confidence is below the threshold.
     LowConfidence(f64),
+    /// A name said alone (a recipe's or a stored task's, `tea time`): confirmed before it is
+    /// used, since a name alone has no sentence around it to hold the recognizer to it
+    /// (README, "Speech": espeak-ng's `breakfast` was heard as `blue cup` or `bread`).
+    NameAlone,
+    /// The sound stops while the person is still speaking (the recording cut off in a
+    /// word): the last word may be missing, whatever the recognizer made of what is left
+    /// (`place the cup on the ta…` heard as `… on the tray`).
+    CutOff,
 }
 
 /// What was heard, judged.
@@ -35,8 +43,8 @@ pub enum Heard {
 
 impl Heard {
     /// Judges the words `text` heard with `confidence` (0..1) against `grammar`: empty is
-    /// [`Heard::Nothing`]; not a whole sentence, or below `threshold`, is
-    /// [`Heard::Unsure`]; else [`Heard::Sure`].
+    /// [`Heard::Nothing`]; not a whole sentence, below `threshold`, or a name said alone
+    /// ([`SpokenGrammar::is_name_alone`]) is [`Heard::Unsure`]; else [`Heard::Sure`].
     pub fn judge(text: &str, confidence: f64, grammar: &SpokenGrammar, threshold: f64) -> Heard {
         let words: Vec<&str> = text.split_whitespace().collect();
         if words.is_empty() {
@@ -53,8 +61,25 @@ impl Heard {
                 text,
                 doubt: Doubt::LowConfidence(confidence),
             }
+        } else if grammar.is_name_alone(&words) {
+            Heard::Unsure {
+                text,
+                doubt: Doubt::NameAlone,
+            }
         } else {
             Heard::Sure(text)
+        }
+    }
+
+    /// This judgement for a sound that stops while the person is still speaking: what would
+    /// have been sure is asked back ([`Doubt::CutOff`]); the rest stays as it is.
+    pub fn cut_off(self) -> Heard {
+        match self {
+            Heard::Sure(text) => Heard::Unsure {
+                text,
+                doubt: Doubt::CutOff,
+            },
+            other => other,
         }
     }
 
@@ -84,6 +109,18 @@ impl Heard {
                 "heard `{text}`, but not clearly (confidence {:.0}%)",
                 c * 100.0
             )),
+            Heard::Unsure {
+                text,
+                doubt: Doubt::NameAlone,
+            } => Some(format!(
+                "heard `{text}`, a name said alone, which is confirmed before it is used"
+            )),
+            Heard::Unsure {
+                text,
+                doubt: Doubt::CutOff,
+            } => Some(format!(
+                "heard `{text}`, but the sound stops in a word (the end was cut off)"
+            )),
         }
     }
 }
@@ -97,6 +134,31 @@ pub fn did_you_say(text: &str) -> String {
 mod tests {
     use super::*;
     use crate::speech::{Listening, Vocabulary};
+
+    #[test]
+    fn a_name_alone_is_confirmed() {
+        let mut v = Vocabulary::default();
+        v.tasks.insert("tea time".into());
+        let g = SpokenGrammar::new(&v, Listening::Teaching);
+        for name in ["tea time", "breakfast", "sandwich"] {
+            let heard = Heard::judge(name, 1.0, &g, 0.5);
+            assert_eq!(
+                heard,
+                Heard::Unsure {
+                    text: name.into(),
+                    doubt: Doubt::NameAlone
+                }
+            );
+            assert!(heard.why_unsure().unwrap().contains("name said alone"));
+        }
+        for sure in [
+            "place the sandwich",
+            "tea time and place the cup",
+            "make recipe",
+        ] {
+            assert_eq!(Heard::judge(sure, 1.0, &g, 0.5), Heard::Sure(sure.into()));
+        }
+    }
 
     #[test]
     fn judging() {
@@ -114,6 +176,21 @@ mod tests {
         assert_eq!(cut.text(), Some("place the cup on the"));
         assert!(cut.why_unsure().unwrap().contains("stops before"));
         assert_eq!(Heard::judge("  ", 1.0, &g, 0.5), Heard::Nothing);
+        let cut_off = Heard::judge(whole, 0.9, &g, 0.5).cut_off();
+        assert_eq!(
+            cut_off,
+            Heard::Unsure {
+                text: whole.into(),
+                doubt: Doubt::CutOff
+            }
+        );
+        assert!(cut_off.why_unsure().unwrap().contains("cut off"));
+        assert_eq!(Heard::Nothing.cut_off(), Heard::Nothing);
+        assert_eq!(
+            cut.clone().cut_off(),
+            cut,
+            "already unsure: the first doubt stays"
+        );
         assert_eq!(
             did_you_say(whole),
             "Did you say place the cup on the table?"

@@ -230,20 +230,27 @@ impl Listener {
 
     /// Decodes `audio` and judges what was heard.
     pub fn hear(&self, audio: &Audio) -> Result<Heard, RecognizerError> {
-        let h = self.hypothesis(audio)?;
-        Ok(Heard::judge(
-            &h.text,
-            h.confidence,
-            &self.grammar,
-            self.threshold,
-        ))
+        Ok(self.judge(&self.hypothesis(audio)?))
+    }
+
+    /// Judges a hypothesis of [`Listener::hypothesis`]: as [`Heard::judge`] does, and asked
+    /// back when its sound was cut off in a word ([`Heard::cut_off`]).
+    pub fn judge(&self, h: &super::Hypothesis) -> Heard {
+        let heard = Heard::judge(&h.text, h.confidence, &self.grammar, self.threshold);
+        if h.cut_off {
+            heard.cut_off()
+        } else {
+            heard
+        }
     }
 
     /// Decodes `audio`: the first analysis's words, with the two analyses' agreement and the
     /// rival check as the confidence (1 or 0; [`super::Hypothesis::rival_lead`] holds the
-    /// lead over the best rival), before judging.
+    /// lead over the best rival) and whether the sound was cut off in a word
+    /// ([`super::Hypothesis::cut_off`]), before judging ([`Listener::judge`]).
     pub fn hypothesis(&self, audio: &Audio) -> Result<super::Hypothesis, RecognizerError> {
         let mut first = self.recognizer.decode(audio)?;
+        first.cut_off = audio.ends_in_speech();
         let second = self.second.decode(audio)?;
         let agree = first.text == second.text && !first.text.is_empty();
         first.confidence = if agree { 1.0 } else { 0.0 };

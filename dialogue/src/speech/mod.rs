@@ -31,7 +31,7 @@ mod sphinx;
 #[cfg(feature = "speech")]
 mod voice;
 
-pub use audio::{load_for_model, to_wav, Audio, AudioError, MODEL_RATE};
+pub use audio::{load_for_model, to_wav, Audio, AudioError, CUT_OFF_SHARE, MODEL_RATE};
 pub use grammar::{sentences_jsgf, Listening, SpokenGrammar};
 pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};

@@ -123,6 +123,9 @@ pub struct Hypothesis {
     /// likelihood; negative when the rival fits better), when a
     /// [`Listener`](super::Listener) checked them against their rivals.
     pub rival_lead: Option<i32>,
+    /// Whether the sound stops while the person is still speaking
+    /// ([`Audio::ends_in_speech`]), when a [`Listener`](super::Listener) looked.
+    pub cut_off: bool,
 }
 
 /// One word of a hypothesis, where it lies and how well it fits.
@@ -348,6 +351,7 @@ impl Recognizer {
             frames: self.decoder.n_frames(),
             segments,
             rival_lead: None,
+            cut_off: false,
         })
     }
 }
