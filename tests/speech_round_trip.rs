@@ -5,7 +5,7 @@
 //! recognizer is unsure of is asked back, never acted on: no wrong tree may come out sure.
 //!
 //! `GROVE_SPEECH_SENTENCES=N` sets how many sentences (default 100) and `GROVE_SPEECH_SEED=S`
-//! which (default 2026; the README also reports seeds 7, 11, 3 and 5), and
+//! which (default 2026; the README also reports seeds 7, 11, 3, 5 and 13), and
 //! `GROVE_SPEECH_RIVAL_MARGIN=M` the rival check's margin (each sentence's lead over its
 //! best rival is printed, so one run with `-2147483647` gives the trade-off of every margin);
 //! the figure printed with `--nocapture` is the one in the README.
@@ -144,16 +144,17 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         eprintln!("wrong: {w}");
     }
     // The goal (>= 90% right, no wrong tree acted on) holds on the default seed's
-    // sentences and on seeds 7, 11 and 5 (README, "Speech"); other seeds are guarded against
-    // getting worse than measured (seed 3: 94 right, 1 wrong, `burger` heard as `blue cup`).
-    let (least, most_wrong) = if [DEFAULT_SEED, 7, 11, 5].contains(&seed) {
-        (0.90, 0)
+    // sentences and on seeds 7, 11, 5 and 3 (README, "Speech"); on other seeds no wrong tree
+    // may be acted on either, and accuracy is guarded against getting worse than measured
+    // (seed 13, held out: 85 right).
+    let least = if [DEFAULT_SEED, 7, 11, 5, 3].contains(&seed) {
+        0.90
     } else {
-        (0.85, n.div_ceil(50))
+        0.85
     };
     assert!(accuracy >= least, "accuracy {accuracy:.3} below {least}");
     assert!(
-        wrong.len() <= most_wrong,
+        wrong.is_empty(),
         "{} wrong trees acted on of {n}:\n{}",
         wrong.len(),
         wrong.join("\n")

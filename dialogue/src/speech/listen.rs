@@ -156,7 +156,8 @@ fn record() -> Result<Audio, EarsError> {
 /// verb-swapped rivals alone with the sound and doubts it when a rival fits within
 /// [`DEFAULT_RIVAL_MARGIN`]. Its confidence is 1 when
 /// both heard the same words and no rival came close, else 0. Both know the grammar's words as CMUdict and as
-/// espeak-ng's British and American English say them ([`super::Pronunciations`]).
+/// espeak-ng's British and American English say them, `ɜː` also as a schwa
+/// ([`super::Pronunciations::WithSchwa`]).
 pub struct Listener {
     recognizer: Recognizer,
     second: Recognizer,
@@ -197,12 +198,18 @@ impl Listener {
         }
         let grammar = SpokenGrammar::new(&vocabulary, listening);
         Ok(Listener {
-            recognizer: Recognizer::new(model, &grammar)?,
+            recognizer: Recognizer::configured(
+                model,
+                &grammar,
+                MODEL_RATE,
+                super::Pronunciations::WithSchwa,
+                &[],
+            )?,
             second: Recognizer::configured(
                 model,
                 &grammar,
                 SECOND_RATE,
-                super::Pronunciations::WithAccents,
+                super::Pronunciations::WithSchwa,
                 // One word (yes or no) has nothing to insert: the penalty only costs there.
                 if listening == Listening::YesNo {
                     &[]

@@ -40,7 +40,7 @@ pub use vocabulary::{spoken_name, Vocabulary};
 pub use listen::{Ears, EarsError, Listener, SECOND_WIP};
 #[cfg(feature = "speech")]
 pub use person::SpeechPerson;
-pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
+pub use pronounce::{dictionary_entries, dictionary_text, ipa_readings, ipa_to_phones};
 #[cfg(feature = "speech")]
 pub use recognizer::{
     Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,

@@ -107,6 +107,26 @@ pub fn ipa_to_phones(ipa: &str) -> Option<Vec<&'static str>> {
     (!out.is_empty()).then_some(out)
 }
 
+/// The readings of an IPA transcription in the model's phones: [`ipa_to_phones`]'s, and,
+/// when it holds the long central vowel `ɜː` (`bˈɜːɡə`), one more with that vowel read as the
+/// model's `AH`: espeak-ng's `ɜː` has no `r` colour, and the model's `ER` fitted it so badly
+/// that `pour the burger and lift it` (en-gb) was heard as `pour the blue cup and lift it`
+/// (with `B AH G AH` added: 23 of 25 noisy renderings heard right, 0 wrong; README, "Speech").
+/// The listener hears with these; its rival check keeps the plain reading
+/// ([`super::Pronunciations`]).
+/// Empty when it has no reading.
+pub fn ipa_readings(ipa: &str) -> Vec<Vec<&'static str>> {
+    let mut out: Vec<Vec<&'static str>> = ipa_to_phones(ipa).into_iter().collect();
+    if ipa.contains("ɜː") {
+        if let Some(schwa) = ipa_to_phones(&ipa.replace("ɜː", "ʌ")) {
+            if !out.contains(&schwa) {
+                out.push(schwa);
+            }
+        }
+    }
+    out
+}
+
 /// The pronunciations of `words` in the CMUdict-format `dictionary` text (`word(2)` variants
 /// included), by word.
 pub fn dictionary_entries(
@@ -185,14 +205,20 @@ pub fn espeak_ipa(words: &[String], voice: &str) -> Vec<Option<String>> {
 }
 
 /// The dictionary text for `words`: their entries in `dictionary` (CMUdict) and, after them,
-/// the British and American pronunciations espeak-ng gives (when it is installed).
+/// the British and American pronunciations espeak-ng gives (when it is installed), with
+/// `schwa` each of its readings ([`ipa_readings`]), else its plain one.
 #[cfg(feature = "speech")]
-pub fn grammar_dictionary(dictionary: &str, words: &BTreeSet<String>) -> String {
+pub fn grammar_dictionary(dictionary: &str, words: &BTreeSet<String>, schwa: bool) -> String {
     let mut entries = dictionary_entries(dictionary, words);
     let list: Vec<String> = words.iter().cloned().collect();
     for voice in ACCENTS {
         for (word, ipa) in list.iter().zip(espeak_ipa(&list, voice)) {
-            if let Some(phones) = ipa.as_deref().and_then(ipa_to_phones) {
+            let readings = match ipa.as_deref() {
+                Some(ipa) if schwa => ipa_readings(ipa),
+                Some(ipa) => ipa_to_phones(ipa).into_iter().collect(),
+                None => Vec::new(),
+            };
+            for phones in readings {
                 entries
                     .entry(word.clone())
                     .or_default()
@@ -219,6 +245,40 @@ mod tests {
         assert_eq!(ipa_to_phones("tʃˈɛə"), Some(vec!["CH", "EH", "AH"]));
         assert_eq!(ipa_to_phones("ʍ"), None, "an unknown symbol");
         assert_eq!(ipa_to_phones("ˈ"), None, "no phone");
+    }
+
+    #[test]
+    fn the_long_central_vowel_is_also_read_as_a_schwa() {
+        assert_eq!(
+            ipa_readings("bˈɜːɡə"),
+            [vec!["B", "ER", "G", "AH"], vec!["B", "AH", "G", "AH"]]
+        );
+        assert_eq!(
+            ipa_readings("bˈɜːɡɚ"),
+            [vec!["B", "ER", "G", "ER"], vec!["B", "AH", "G", "ER"]]
+        );
+        assert_eq!(ipa_readings("kˈʌp"), [vec!["K", "AH", "P"]], "no ɜː");
+        assert!(ipa_readings("ʍ").is_empty(), "no reading");
+    }
+
+    /// With espeak-ng (the `speech` feature's packages): the schwa reading of `burger` is in
+    /// the listener's dictionary, not in the plain one.
+    #[cfg(feature = "speech")]
+    #[test]
+    fn the_schwa_reading_is_added_on_request() {
+        let dict = "burger B ER G ER\ncup K AH P\n";
+        let words: BTreeSet<String> = ["burger", "cup"].iter().map(|s| s.to_string()).collect();
+        let plain = grammar_dictionary(dict, &words, false);
+        let schwa = grammar_dictionary(dict, &words, true);
+        assert!(plain.starts_with("burger B ER G ER\n"), "{plain}");
+        assert!(plain.contains(" B ER G AH\n"), "British burger: {plain}");
+        assert!(!plain.contains("B AH G"), "{plain}");
+        assert!(schwa.contains(" B AH G AH\n"), "{schwa}");
+        assert_eq!(
+            plain.lines().filter(|l| l.starts_with("cup")).count(),
+            schwa.lines().filter(|l| l.starts_with("cup")).count(),
+            "no `ɜː`, no new reading"
+        );
     }
 
     #[test]

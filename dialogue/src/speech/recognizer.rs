@@ -102,6 +102,10 @@ pub enum Pronunciations {
     Cmudict,
     /// CMUdict's and, added, espeak-ng's British and American ones.
     WithAccents,
+    /// Those, and espeak-ng's long central `ɜː` (`burger`) also read as a schwa
+    /// ([`super::ipa_readings`]): for hearing, not for the rival check, whose right `burger`
+    /// sentences then fitted their `blue cup` rivals nearly as well (README, "Speech").
+    WithSchwa,
 }
 
 /// What the recognizer heard in one utterance.
@@ -188,7 +192,12 @@ impl Recognizer {
         }
         let dictionary = match pronunciations {
             Pronunciations::Cmudict => super::pronounce::dictionary_text(&entries),
-            Pronunciations::WithAccents => super::pronounce::grammar_dictionary(&cmudict, &words),
+            Pronunciations::WithAccents => {
+                super::pronounce::grammar_dictionary(&cmudict, &words, false)
+            }
+            Pronunciations::WithSchwa => {
+                super::pronounce::grammar_dictionary(&cmudict, &words, true)
+            }
         };
         let file = temp_file("gram");
         let dict_file = temp_file("dict");
