@@ -198,3 +198,66 @@ fn yes_and_no_are_heard() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     assert!(right * 100 >= 99 * n, "{right}/{n}");
 }
+
+/// Recipe names said alone (the teaching grammar): none is used unconfirmed, and the name
+/// asked back ("Did you say tea time?") is the one said for half of them or more (README,
+/// "Speech": 30 of 60 measured; the rest asked back as another name, or not heard).
+#[test]
+fn names_said_alone_are_confirmed_before_use() {
+    let model = Model::find().expect("the English model (pocketsphinx-en-us)");
+    let listener = Listener::new(
+        &model,
+        &Vocabulary::default(),
+        Listening::Teaching,
+        DEFAULT_THRESHOLD,
+    )
+    .expect("a recognizer");
+    let names = [
+        "breakfast",
+        "lunch",
+        "dinner",
+        "tea time",
+        "coffee",
+        "snack",
+        "morning",
+        "tidy up",
+        "set table",
+        "sandwich",
+        "blue cup",
+        "burger",
+    ];
+    let styles = [
+        ("en-us", 150),
+        ("en-gb", 150),
+        ("en-us", 190),
+        ("en-gb", 190),
+        ("en-us", 140),
+    ];
+    let (mut asked_right, mut used) = (0, Vec::new());
+    for name in names {
+        for (voice, speed) in styles {
+            let audio = render(name, voice, speed, 50).expect("espeak-ng");
+            match listener.hear(&audio).expect("decoding") {
+                Heard::Sure(text)
+                    if listener
+                        .grammar()
+                        .is_name_alone(&text.split(' ').collect::<Vec<_>>()) =>
+                {
+                    used.push(format!("`{name}` ({voice}, {speed}) used as `{text}`"))
+                }
+                heard => {
+                    if heard.text() == Some(name) {
+                        asked_right += 1;
+                    }
+                }
+            }
+        }
+    }
+    let n = names.len() * styles.len();
+    println!(
+        "names said alone: {asked_right}/{n} asked back as said, {} used unconfirmed",
+        used.len()
+    );
+    assert!(used.is_empty(), "{}", used.join("\n"));
+    assert!(asked_right * 2 >= n, "{asked_right}/{n} asked back as said");
+}
