@@ -62,7 +62,8 @@ const DEFAULT_PREPOSITIONS: &[&str] = &[
     "to the right of",
 ];
 
-/// Words a recipe's name may be made of besides the objects' words ("tea time", "breakfast").
+/// Words a recipe's name may be made of, one or two of them ("tea time", "breakfast"); a
+/// recipe may also be called after one whole object ("sandwich").
 const DEFAULT_NAME_WORDS: &[&str] = &[
     "tea",
     "time",
@@ -93,7 +94,7 @@ pub struct Vocabulary {
     pub prepositions: BTreeSet<String>,
     /// Stored task names (`tea time`).
     pub tasks: BTreeSet<String>,
-    /// Words a new recipe's name may be made of (`tea`, `time`).
+    /// Words a new recipe's name may be made of, one or two of them (`tea`, `time`).
     pub name_words: BTreeSet<String>,
 }
 
