@@ -5,7 +5,7 @@
 //! recognizer is unsure of is asked back, never acted on: no wrong tree may come out sure.
 //!
 //! `GROVE_SPEECH_SENTENCES=N` sets how many sentences (default 100) and `GROVE_SPEECH_SEED=S`
-//! which (default 2026; the README also reports seeds 7, 11, 3 and 5), and
+//! which (default 2026; the README also reports seeds 7, 11, 3, 5 and 13), and
 //! `GROVE_SPEECH_RIVAL_MARGIN=M` the rival check's margin (each sentence's lead over its
 //! best rival is printed, so one run with `-2147483647` gives the trade-off of every margin);
 //! the figure printed with `--nocapture` is the one in the README.
@@ -103,12 +103,7 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         );
         // Decoded once: a decoder's running cepstral mean makes a second decoding differ.
         let hyp = listener.hypothesis(&audio).expect("decoding");
-        let heard = Heard::judge(
-            &hyp.text,
-            hyp.confidence,
-            listener.grammar(),
-            DEFAULT_THRESHOLD,
-        );
+        let heard = listener.judge(&hyp);
         let same_tree =
             parse_instruction(&hyp.text, &NoTasks).is_ok_and(|spoken| spoken.tree == typed.tree);
         if let Some(lead) = hyp.rival_lead {
@@ -149,16 +144,17 @@ fn spoken_instructions_become_the_same_trees_as_typed_ones() {
         eprintln!("wrong: {w}");
     }
     // The goal (>= 90% right, no wrong tree acted on) holds on the default seed's
-    // sentences and on seeds 7, 11 and 5 (README, "Speech"); other seeds are guarded against
-    // getting worse than measured (seed 3: 94 right, 1 wrong, `burger` heard as `blue cup`).
-    let (least, most_wrong) = if [DEFAULT_SEED, 7, 11, 5].contains(&seed) {
-        (0.90, 0)
+    // sentences and on seeds 7, 11, 5 and 3 (README, "Speech"); on other seeds no wrong tree
+    // may be acted on either, and accuracy is guarded against getting worse than measured
+    // (seed 13, held out: 85 right).
+    let least = if [DEFAULT_SEED, 7, 11, 5, 3].contains(&seed) {
+        0.90
     } else {
-        (0.85, n.div_ceil(50))
+        0.85
     };
     assert!(accuracy >= least, "accuracy {accuracy:.3} below {least}");
     assert!(
-        wrong.len() <= most_wrong,
+        wrong.is_empty(),
         "{} wrong trees acted on of {n}:\n{}",
         wrong.len(),
         wrong.join("\n")
@@ -201,4 +197,67 @@ fn yes_and_no_are_heard() {
     );
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     assert!(right * 100 >= 99 * n, "{right}/{n}");
+}
+
+/// Recipe names said alone (the teaching grammar): none is used unconfirmed, and the name
+/// asked back ("Did you say tea time?") is the one said for half of them or more (README,
+/// "Speech": 30 of 60 measured; the rest asked back as another name, or not heard).
+#[test]
+fn names_said_alone_are_confirmed_before_use() {
+    let model = Model::find().expect("the English model (pocketsphinx-en-us)");
+    let listener = Listener::new(
+        &model,
+        &Vocabulary::default(),
+        Listening::Teaching,
+        DEFAULT_THRESHOLD,
+    )
+    .expect("a recognizer");
+    let names = [
+        "breakfast",
+        "lunch",
+        "dinner",
+        "tea time",
+        "coffee",
+        "snack",
+        "morning",
+        "tidy up",
+        "set table",
+        "sandwich",
+        "blue cup",
+        "burger",
+    ];
+    let styles = [
+        ("en-us", 150),
+        ("en-gb", 150),
+        ("en-us", 190),
+        ("en-gb", 190),
+        ("en-us", 140),
+    ];
+    let (mut asked_right, mut used) = (0, Vec::new());
+    for name in names {
+        for (voice, speed) in styles {
+            let audio = render(name, voice, speed, 50).expect("espeak-ng");
+            match listener.hear(&audio).expect("decoding") {
+                Heard::Sure(text)
+                    if listener
+                        .grammar()
+                        .is_name_alone(&text.split(' ').collect::<Vec<_>>()) =>
+                {
+                    used.push(format!("`{name}` ({voice}, {speed}) used as `{text}`"))
+                }
+                heard => {
+                    if heard.text() == Some(name) {
+                        asked_right += 1;
+                    }
+                }
+            }
+        }
+    }
+    let n = names.len() * styles.len();
+    println!(
+        "names said alone: {asked_right}/{n} asked back as said, {} used unconfirmed",
+        used.len()
+    );
+    assert!(used.is_empty(), "{}", used.join("\n"));
+    assert!(asked_right * 2 >= n, "{asked_right}/{n} asked back as said");
 }

@@ -156,7 +156,8 @@ fn record() -> Result<Audio, EarsError> {
 /// verb-swapped rivals alone with the sound and doubts it when a rival fits within
 /// [`DEFAULT_RIVAL_MARGIN`]. Its confidence is 1 when
 /// both heard the same words and no rival came close, else 0. Both know the grammar's words as CMUdict and as
-/// espeak-ng's British and American English say them ([`super::Pronunciations`]).
+/// espeak-ng's British and American English say them, `ɜː` also as a schwa
+/// ([`super::Pronunciations::WithSchwa`]).
 pub struct Listener {
     recognizer: Recognizer,
     second: Recognizer,
@@ -197,12 +198,18 @@ impl Listener {
         }
         let grammar = SpokenGrammar::new(&vocabulary, listening);
         Ok(Listener {
-            recognizer: Recognizer::new(model, &grammar)?,
+            recognizer: Recognizer::configured(
+                model,
+                &grammar,
+                MODEL_RATE,
+                super::Pronunciations::WithSchwa,
+                &[],
+            )?,
             second: Recognizer::configured(
                 model,
                 &grammar,
                 SECOND_RATE,
-                super::Pronunciations::WithAccents,
+                super::Pronunciations::WithSchwa,
                 // One word (yes or no) has nothing to insert: the penalty only costs there.
                 if listening == Listening::YesNo {
                     &[]
@@ -230,20 +237,27 @@ impl Listener {
 
     /// Decodes `audio` and judges what was heard.
     pub fn hear(&self, audio: &Audio) -> Result<Heard, RecognizerError> {
-        let h = self.hypothesis(audio)?;
-        Ok(Heard::judge(
-            &h.text,
-            h.confidence,
-            &self.grammar,
-            self.threshold,
-        ))
+        Ok(self.judge(&self.hypothesis(audio)?))
+    }
+
+    /// Judges a hypothesis of [`Listener::hypothesis`]: as [`Heard::judge`] does, and asked
+    /// back when its sound was cut off in a word ([`Heard::cut_off`]).
+    pub fn judge(&self, h: &super::Hypothesis) -> Heard {
+        let heard = Heard::judge(&h.text, h.confidence, &self.grammar, self.threshold);
+        if h.cut_off {
+            heard.cut_off()
+        } else {
+            heard
+        }
     }
 
     /// Decodes `audio`: the first analysis's words, with the two analyses' agreement and the
     /// rival check as the confidence (1 or 0; [`super::Hypothesis::rival_lead`] holds the
-    /// lead over the best rival), before judging.
+    /// lead over the best rival) and whether the sound was cut off in a word
+    /// ([`super::Hypothesis::cut_off`]), before judging ([`Listener::judge`]).
     pub fn hypothesis(&self, audio: &Audio) -> Result<super::Hypothesis, RecognizerError> {
         let mut first = self.recognizer.decode(audio)?;
+        first.cut_off = audio.ends_in_speech();
         let second = self.second.decode(audio)?;
         let agree = first.text == second.text && !first.text.is_empty();
         first.confidence = if agree { 1.0 } else { 0.0 };

@@ -31,7 +31,7 @@ mod sphinx;
 #[cfg(feature = "speech")]
 mod voice;
 
-pub use audio::{load_for_model, to_wav, Audio, AudioError, MODEL_RATE};
+pub use audio::{load_for_model, to_wav, Audio, AudioError, CUT_OFF_SHARE, MODEL_RATE};
 pub use grammar::{sentences_jsgf, Listening, SpokenGrammar};
 pub use heard::{did_you_say, Doubt, Heard, DEFAULT_THRESHOLD};
 pub use vocabulary::{spoken_name, Vocabulary};
@@ -40,7 +40,7 @@ pub use vocabulary::{spoken_name, Vocabulary};
 pub use listen::{Ears, EarsError, Listener, SECOND_WIP};
 #[cfg(feature = "speech")]
 pub use person::SpeechPerson;
-pub use pronounce::{dictionary_entries, dictionary_text, ipa_to_phones};
+pub use pronounce::{dictionary_entries, dictionary_text, ipa_readings, ipa_to_phones};
 #[cfg(feature = "speech")]
 pub use recognizer::{
     Hypothesis, Model, Pronunciations, Recognizer, RecognizerError, Segment, DEBIAN_MODEL_DIR,

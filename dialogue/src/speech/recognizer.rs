@@ -102,6 +102,10 @@ pub enum Pronunciations {
     Cmudict,
     /// CMUdict's and, added, espeak-ng's British and American ones.
     WithAccents,
+    /// Those, and espeak-ng's long central `ɜː` (`burger`) also read as a schwa
+    /// ([`super::ipa_readings`]): for hearing, not for the rival check, whose right `burger`
+    /// sentences then fitted their `blue cup` rivals nearly as well (README, "Speech").
+    WithSchwa,
 }
 
 /// What the recognizer heard in one utterance.
@@ -123,6 +127,9 @@ pub struct Hypothesis {
     /// likelihood; negative when the rival fits better), when a
     /// [`Listener`](super::Listener) checked them against their rivals.
     pub rival_lead: Option<i32>,
+    /// Whether the sound stops while the person is still speaking
+    /// ([`Audio::ends_in_speech`]), when a [`Listener`](super::Listener) looked.
+    pub cut_off: bool,
 }
 
 /// One word of a hypothesis, where it lies and how well it fits.
@@ -185,7 +192,12 @@ impl Recognizer {
         }
         let dictionary = match pronunciations {
             Pronunciations::Cmudict => super::pronounce::dictionary_text(&entries),
-            Pronunciations::WithAccents => super::pronounce::grammar_dictionary(&cmudict, &words),
+            Pronunciations::WithAccents => {
+                super::pronounce::grammar_dictionary(&cmudict, &words, false)
+            }
+            Pronunciations::WithSchwa => {
+                super::pronounce::grammar_dictionary(&cmudict, &words, true)
+            }
         };
         let file = temp_file("gram");
         let dict_file = temp_file("dict");
@@ -348,6 +360,7 @@ impl Recognizer {
             frames: self.decoder.n_frames(),
             segments,
             rival_lead: None,
+            cut_off: false,
         })
     }
 }
