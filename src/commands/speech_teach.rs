@@ -3,7 +3,8 @@
 //! turn, with a grammar of the instructions, the recipe commands, recipe names and yes/no over
 //! the library's words (rebuilt when the library learns a task or a verb).
 //!
-//! When the recognizer is unsure (a word missing at the end, or low confidence), the robot
+//! When the recognizer is unsure (a word missing at the end, the sound stopping in a word, the
+//! two analyses disagreeing, a rival fitting nearly as well, or a name said alone), the robot
 //! asks back ("Did you say place the cup on the table?") and acts only on a yes; when it
 //! heard nothing it asks to hear it again.
 
