@@ -331,8 +331,13 @@ impl Actor for AgentActor {
         } else {
             if state.late {
                 core.tell_all(|| NodeMsg::Resync);
+                core.tell(NodeId(0), NodeMsg::Activation(true));
+            } else {
+                // The whole tree's first activations, in place (no peer's message has reached
+                // a node yet, and no node has had a message).
+                let cells: Vec<_> = core.nodes.iter().map(|n| n.cell.clone()).collect();
+                super::node::activate_tree(&cells, &state.ctx);
             }
-            core.tell(NodeId(0), NodeMsg::Activation(true));
             super::human::start_observer(&mut core.observer_task, &state.ctx);
         }
         // Peers' messages go straight to the nodes from now on, after what this start told

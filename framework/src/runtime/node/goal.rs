@@ -78,6 +78,9 @@ pub(crate) struct Tally {
     pub fresh: Vec<bool>,
     /// For an OR: how many leaves each branch has (found at the first offer).
     pub branch_leaves: Option<Vec<u32>>,
+    /// While the agent activates its tree in place at its first start: the children
+    /// activated, to be activated by the agent in turn instead of by a message each.
+    pub deferred: Option<Vec<usize>>,
 }
 
 /// How many children are done, holding and claimed.
@@ -125,6 +128,7 @@ impl GoalState {
                 abilities: Abilities::default(),
                 fresh: vec![false; n],
                 branch_leaves: None,
+                deferred: None,
             }),
         }
     }
@@ -148,6 +152,12 @@ impl GoalState {
         }
         self.sent[i] = on;
         self.tally.fresh[i] = on && self.status[i] == ChildStatus::default();
+        if on {
+            if let Some(deferred) = &mut self.tally.deferred {
+                deferred.push(i);
+                return true;
+            }
+        }
         // A child done has nothing left to stop: its deactivation is not sent (on a big AND
         // that is one message per leaf per agent).
         if on || !self.status[i].done {

@@ -166,6 +166,39 @@ impl Actor for NodeActor {
     }
 }
 
+/// Activates an agent's tree at its first start, in place: every node that its parent's rule
+/// activates handles its activation as if the parent's message had come, in the order the
+/// messages would have been handled (breadth first), but with no message (on a big AND that
+/// is one message per leaf per agent). Called by the agent before any peer's message can reach
+/// a node.
+pub(crate) fn activate_tree(cells: &[CoreCell], ctx: &AgentContext) {
+    let mut todo = std::collections::VecDeque::from([NodeId(0)]);
+    while let Some(id) = todo.pop_front() {
+        let Some(cell) = cells.get(id.0 as usize) else {
+            continue;
+        };
+        let plan = ctx.plan.node(id);
+        let mut core = lock(cell);
+        if let RoleState::Goal(g) = &mut core.role {
+            g.tally.deferred = Some(Vec::new());
+        }
+        let mut node = Node {
+            out: Out { plan, ctx },
+            core: &mut core,
+        };
+        node.handle(NodeMsg::Activation(true));
+        node.report();
+        node.book_hold();
+        if let RoleState::Goal(g) = &mut core.role {
+            for i in g.tally.deferred.take().unwrap_or_default() {
+                if let Some(&child) = plan.children.get(i) {
+                    todo.push_back(child);
+                }
+            }
+        }
+    }
+}
+
 /// A node at work on one message: its plan and context (read-only) and its run state.
 pub(crate) struct Node<'a> {
     pub out: Out<'a>,
