@@ -508,9 +508,27 @@ impl Actor for AgentActor {
                         t.abort();
                     }
                     ctx.body.halt();
-                    // The leaf is free again at once (tried again, not failed); the arm decides
-                    // again once withdrawn.
-                    stand_down(&mut core, &ctx, leaf, LeafMsg::Retry);
+                    let plan = ctx.plan.node(leaf);
+                    let achieved = match &plan.kind {
+                        super::node::plan::PlanKind::Leaf {
+                            leaf: l, behaviour, ..
+                        } => behaviour.achieved(l, ctx.body.as_ref()),
+                        super::node::plan::PlanKind::Goal { .. } => false,
+                    };
+                    if achieved {
+                        // Stopped too late: the world shows the leaf carried out (the object is
+                        // where it belongs), so it is done, not to be done again.
+                        core.held = false;
+                        core.release = None;
+                        core.unreported_end = None;
+                        core.unreported_hold = None;
+                        core.ended = Some((leaf, Outcome::Done));
+                        core.end_work(leaf, NodeMsg::Leaf(LeafMsg::Finished(Outcome::Done)));
+                    } else {
+                        // The leaf is free again at once (tried again, not failed); the arm
+                        // decides again once withdrawn.
+                        stand_down(&mut core, &ctx, leaf, LeafMsg::Retry);
+                    }
                 }
             }
             AgentMsg::CollisionSettled { leaf, keep } => {
