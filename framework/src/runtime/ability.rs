@@ -116,14 +116,7 @@ impl Abilities {
                 .is_some_and(|&c| c >= CONFIDENT && c >= mine + MUCH_ABLER)
         });
         if abler {
-            let patience: u64 = PATIENCE.as_nanos().try_into().unwrap_or(u64::MAX);
-            return match self.since.get(&child) {
-                Some(&(since, _)) if now < since.saturating_add(patience) => {
-                    Defer::ToAbler(since.saturating_add(patience))
-                }
-                Some(_) => Defer::No,
-                None => Defer::ToAbler(now.saturating_add(patience)),
-            };
+            return self.patience(child, now).map_or(Defer::No, Defer::ToAbler);
         }
         let untold = live
             .iter()

@@ -147,6 +147,15 @@ impl AgentCore {
         }))
     }
 
+    /// The attempt under way is over before its behaviour ended: nothing held, nothing left to
+    /// report of it.
+    fn forget_attempt(&mut self) {
+        self.held = false;
+        self.release = None;
+        self.unreported_end = None;
+        self.unreported_hold = None;
+    }
+
     /// Stops every node actor and the running behaviour (the agent died, or its actor failed
     /// and is about to be respawned).
     pub fn stop_actors(&mut self, behaviour_too: bool) {
@@ -508,20 +517,10 @@ impl Actor for AgentActor {
                         t.abort();
                     }
                     ctx.body.halt();
-                    let plan = ctx.plan.node(leaf);
-                    let achieved = match &plan.kind {
-                        super::node::plan::PlanKind::Leaf {
-                            leaf: l, behaviour, ..
-                        } => behaviour.achieved(l, ctx.body.as_ref()),
-                        super::node::plan::PlanKind::Goal { .. } => false,
-                    };
-                    if achieved {
+                    if ctx.plan.node(leaf).shows_done(ctx.body.as_ref()) {
                         // Stopped too late: the world shows the leaf carried out (the object is
                         // where it belongs), so it is done, not to be done again.
-                        core.held = false;
-                        core.release = None;
-                        core.unreported_end = None;
-                        core.unreported_hold = None;
+                        core.forget_attempt();
                         core.ended = Some((leaf, Outcome::Done));
                         core.end_work(leaf, NodeMsg::Leaf(LeafMsg::Finished(Outcome::Done)));
                     } else {
@@ -931,10 +930,7 @@ fn let_go(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId) {
 /// The agent stops its attempt at `leaf` (its behaviour already stopped): nothing held, nothing
 /// left to report, the leaf told `tell`, and the arm withdrawn (`Withdrawn` when back).
 fn stand_down(core: &mut AgentCore, ctx: &Arc<AgentContext>, leaf: NodeId, tell: LeafMsg) {
-    core.held = false;
-    core.release = None;
-    core.unreported_end = None;
-    core.unreported_hold = None;
+    core.forget_attempt();
     if matches!(tell, LeafMsg::Retry) {
         core.retried = Some(leaf);
     }

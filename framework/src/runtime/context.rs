@@ -33,11 +33,14 @@ struct Nodes {
     missed: Option<Vec<(AgentIx, bool)>>,
 }
 
-fn presence(peer: AgentIx, alive: bool) -> NodeMsg {
-    if alive {
-        NodeMsg::PeerJoined(peer)
-    } else {
-        NodeMsg::PeerGone(peer)
+/// Tells every node of `nodes` that `peer` joined (`alive`) or died.
+fn announce(nodes: &[Option<ActorRef<NodeMsg>>], peer: AgentIx, alive: bool) {
+    for n in nodes.iter().flatten() {
+        let _ = n.cast(if alive {
+            NodeMsg::PeerJoined(peer)
+        } else {
+            NodeMsg::PeerGone(peer)
+        });
     }
 }
 
@@ -67,9 +70,7 @@ impl AgentSlot {
     pub fn set_nodes(&self, nodes: Vec<Option<ActorRef<NodeMsg>>>) {
         let mut st = self.nodes_mut();
         for (peer, alive) in st.missed.take().unwrap_or_default() {
-            for n in nodes.iter().flatten() {
-                let _ = n.cast(presence(peer, alive));
-            }
+            announce(&nodes, peer, alive);
         }
         st.refs = nodes;
     }
@@ -138,9 +139,7 @@ impl AgentSlot {
             }
             return;
         }
-        for n in st.refs.iter().flatten() {
-            let _ = n.cast(presence(peer, alive));
-        }
+        announce(&st.refs, peer, alive);
     }
 }
 

@@ -376,6 +376,18 @@ impl HoldBook {
         )
     }
 
+    /// The agents that cannot work on `hold`'s action whoever holds it: the absent, and those
+    /// on the holds that enclose it (absent agents can no more work on it than holders can).
+    fn unavailable(&self, st: &BookState, hold: NodeId) -> BTreeSet<AgentIx> {
+        let mut out = st.absent.clone();
+        for outer in self.plan.enclosing.get(&hold).into_iter().flatten() {
+            if let Some(e) = st.entries.get(outer) {
+                out.extend(e.agents.iter().copied());
+            }
+        }
+        out
+    }
+
     /// Whether this agent must not take `hold` now, as far as it knows:
     ///
     /// - a conflicting hold is under way or claimed; or
@@ -391,14 +403,8 @@ impl HoldBook {
         if conflicting.any(busy_with) {
             return true;
         }
-        // Absent agents can no more work on the action than holders can.
-        let mut holding: BTreeSet<AgentIx> = st.absent.clone();
+        let mut holding = self.unavailable(&st, hold);
         holding.insert(self.me);
-        for outer in self.plan.enclosing.get(&hold).into_iter().flatten() {
-            if let Some(e) = st.entries.get(outer) {
-                holding.extend(e.agents.iter().copied());
-            }
-        }
         self.plan.needs.get(&hold).is_some_and(|needs| {
             needs
                 .iter()
@@ -424,12 +430,7 @@ impl HoldBook {
             return false;
         };
         let st = self.state();
-        let mut enclosing: BTreeSet<AgentIx> = st.absent.clone();
-        for outer in plan.enclosing.get(&hold).into_iter().flatten() {
-            if let Some(e) = st.entries.get(outer) {
-                enclosing.extend(e.agents.iter().copied());
-            }
-        }
+        let enclosing = self.unavailable(&st, hold);
         // Whether `who` holding leaves a leaf with nobody able (`able`) or nobody likely
         // (`sure`) to do it.
         let strands = |who: AgentIx, likely: bool| {

@@ -15,9 +15,9 @@
 //!   end.
 //! - A `dead` line ends every attempt its agent has open as [`Outcome::Died`]; the agent is
 //!   dead from then on (rule (f) asks nothing more of it). A peer's `done` for a leaf with no
-//!   execution to back it is backed by the last died attempt ending no later: the dead agent carried
-//!   the leaf out and died before telling (its teammates saw it done in the world), and that
-//!   attempt counts as the leaf's execution.
+//!   execution to back it is backed by the last died attempt ending no later: the dead agent
+//!   carried the leaf out and died before telling (its teammates saw it done in the world), and
+//!   that attempt counts as the leaf's execution.
 //!
 //! Goal nodes' states are only checked for their path and label, and kept for the report.
 

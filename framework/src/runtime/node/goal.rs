@@ -462,16 +462,20 @@ impl Node<'_> {
                     let now = out.ctx.recorder.now_nanos();
                     // A hold whose taker is the last one likely to do a leaf of its action
                     // well is left to a teammate who can hold instead, for a while.
-                    if out.ctx.holds.leave_to_teammate(leaf.id) {
-                        if let Some(until) = g.tally.abilities.patience(i, now) {
-                            if g.tally.abilities.wake_for_patience(i, until) {
-                                wake_at(out, until.saturating_sub(now));
-                            }
-                            continue;
+                    let to_teammate = out
+                        .ctx
+                        .holds
+                        .leave_to_teammate(leaf.id)
+                        .then(|| g.tally.abilities.patience(i, now))
+                        .flatten();
+                    let defer = match to_teammate {
+                        Some(until) => Defer::ToAbler(until),
+                        None => {
+                            let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
+                            g.tally.abilities.defer(i, mine, live, now)
                         }
-                    }
-                    let live = live.get_or_insert_with(|| out.ctx.gateway.live_peers());
-                    match g.tally.abilities.defer(i, mine, live, now) {
+                    };
+                    match defer {
                         Defer::No => {}
                         Defer::ToAbler(until) => {
                             if g.tally.abilities.wake_for_patience(i, until) {

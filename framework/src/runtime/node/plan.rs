@@ -29,6 +29,19 @@ pub(crate) struct NodePlan {
     pub kind: PlanKind,
 }
 
+impl NodePlan {
+    /// Whether the world, as `body` perceives it, shows this leaf carried out
+    /// ([`Behaviour::achieved`]); never for a goal node.
+    pub fn shows_done(&self, body: &dyn super::super::behaviour::Body) -> bool {
+        match &self.kind {
+            PlanKind::Leaf {
+                leaf, behaviour, ..
+            } => behaviour.achieved(leaf, body),
+            PlanKind::Goal { .. } => false,
+        }
+    }
+}
+
 /// A goal node's rule, or a leaf's behaviour.
 pub(crate) enum PlanKind {
     /// A goal node.

@@ -14,7 +14,7 @@
 
 use super::leaf::Claim;
 use super::plan::PlanKind;
-use super::{Node, Out, RoleState};
+use super::{Node, RoleState};
 use crate::runtime::protocol::{AgentIx, GoalMsg, LeafMsg, NodeMsg, PeerMsg, PeerSnapshot};
 use std::collections::BTreeSet;
 
@@ -203,7 +203,7 @@ impl Node<'_> {
                 if may_have_done
                     && !l.done
                     && l.peer_claims.is_empty()
-                    && (served || world_shows_done(out))
+                    && (served || out.plan.shows_done(out.ctx.body.as_ref()))
                 {
                     tracing::info!(node = %out.plan.path, agent = %out.ctx.name, "a dead peer's leaf is done in the world");
                     if matches!(l.claim, Claim::Claiming { .. }) {
@@ -243,7 +243,7 @@ impl Node<'_> {
         !l.done
             && l.peer_claims.is_empty()
             && l.claim.own_stamp().is_none()
-            && world_shows_done(self.out)
+            && self.out.plan.shows_done(self.out.ctx.body.as_ref())
     }
 
     /// A peer joined: every ballot still open asks it too.
@@ -271,15 +271,5 @@ impl Node<'_> {
                 }
             }
         }
-    }
-}
-
-/// Whether the world shows `out`'s leaf's behaviour achieved.
-fn world_shows_done(out: Out<'_>) -> bool {
-    match &out.plan.kind {
-        PlanKind::Leaf {
-            leaf, behaviour, ..
-        } => behaviour.achieved(leaf, out.ctx.body.as_ref()),
-        PlanKind::Goal { .. } => false,
     }
 }
