@@ -120,32 +120,33 @@ pub struct RivalCheck {
     object_onsets: BTreeMap<String, Vec<String>>,
 }
 
+/// The first word of each phrase of `grammar`'s rule `rule`.
+fn first_words(grammar: &SpokenGrammar, rule: &str) -> std::collections::BTreeSet<String> {
+    grammar
+        .phrases(rule)
+        .into_iter()
+        .filter_map(|p| p.into_iter().next())
+        .collect()
+}
+
 impl RivalCheck {
     /// A rival check over `grammar`'s words with `model` (at the model's 16 kHz).
     pub fn new(model: &Model, grammar: &SpokenGrammar) -> Result<RivalCheck, RecognizerError> {
         let cmudict = model.dictionary_text()?;
-        let firsts: std::collections::BTreeSet<String> = grammar
-            .phrases("verb")
-            .into_iter()
-            .filter_map(|p| p.into_iter().next())
-            .collect();
-        let verb_vowels = super::pronounce::dictionary_entries(&cmudict, &firsts)
-            .into_iter()
-            .map(|(word, prons)| {
-                let kinds = prons
-                    .iter()
-                    .filter_map(|p| {
-                        Some((vowel_class(p)?.to_string(), first_vowel(p)?.to_string()))
-                    })
-                    .collect();
-                (word, kinds)
-            })
-            .collect();
-        let object_firsts: std::collections::BTreeSet<String> = grammar
-            .phrases(OBJECT_RULE)
-            .into_iter()
-            .filter_map(|p| p.into_iter().next())
-            .collect();
+        let verb_vowels =
+            super::pronounce::dictionary_entries(&cmudict, &first_words(grammar, "verb"))
+                .into_iter()
+                .map(|(word, prons)| {
+                    let kinds = prons
+                        .iter()
+                        .filter_map(|p| {
+                            Some((vowel_class(p)?.to_string(), first_vowel(p)?.to_string()))
+                        })
+                        .collect();
+                    (word, kinds)
+                })
+                .collect();
+        let object_firsts = first_words(grammar, OBJECT_RULE);
         let object_onsets = super::pronounce::dictionary_entries(&cmudict, &object_firsts)
             .into_iter()
             .map(|(word, prons)| {
